@@ -13,8 +13,8 @@
 //   texels_per_second  texels of cone map produced per wall-clock second.
 //   bytes_per_texel    estimated peak extra memory per input texel (see extraBytesPerTexel: cell
 //                      bounds, their quadtree (fast generator only), gradient bounds, output).
-#include "core/ConeMap.hpp"
-#include "core/DemoScene.hpp"
+#include "core/cones/ConeMap.hpp"
+#include "core/relief/DemoScene.hpp"
 
 #include <benchmark/benchmark.h>
 

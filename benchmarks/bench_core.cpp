@@ -1,9 +1,9 @@
 // Core algorithms' speed (Google Benchmark). Renderer timings come from `relievo-cli bench`.
-#include "core/DemoScene.hpp"
-#include "core/HeightField.hpp"
-#include "core/MedianCut.hpp"
-#include "core/NormalMap.hpp"
-#include "core/Probe.hpp"
+#include "core/relief/DemoScene.hpp"
+#include "core/relief/HeightField.hpp"
+#include "core/lighting/MedianCut.hpp"
+#include "core/image/NormalMap.hpp"
+#include "core/lighting/Probe.hpp"
 
 #include <benchmark/benchmark.h>
 

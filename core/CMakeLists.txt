@@ -1,6 +1,10 @@
-# The algorithms, free of Qt and GL.
+# The algorithms, free of Qt and GL, one folder per domain (see docs/ARCHITECTURE.md).
 add_library(relievo_core STATIC
-  Albedo.cpp AtomicFile.cpp ColorMap.cpp ConeMap.cpp ConeMapFile.cpp LightSet.cpp MedianCut.cpp Probe.cpp DemoScene.cpp DepthMap.cpp HeightField.cpp HitAccuracy.cpp ImageIO.cpp Method.cpp
-  NormalMap.cpp Project.cpp ReliefInputs.cpp ReliefSearch.cpp)
+  image/Albedo.cpp image/AtomicFile.cpp image/ColorMap.cpp image/DepthMap.cpp image/ImageIO.cpp image/NormalMap.cpp
+  relief/DemoScene.cpp relief/HeightField.cpp relief/HitAccuracy.cpp relief/Method.cpp relief/ReliefInputs.cpp
+  relief/ReliefSearch.cpp
+  cones/ConeMap.cpp cones/ConeMapFile.cpp
+  lighting/LightSet.cpp lighting/MedianCut.cpp lighting/Probe.cpp
+  project/Project.cpp)
 target_include_directories(relievo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relievo_core PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO nlohmann_json::nlohmann_json relievo_warnings)

@@ -1,6 +1,6 @@
 #pragma once
 // The renderer's view of the frame parameters (plain data, defined in core).
-#include "core/RenderSettings.hpp"
+#include "core/project/RenderSettings.hpp"
 
 namespace relievo::render {
 using relievo::DisplayMode;

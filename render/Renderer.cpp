@@ -1,7 +1,7 @@
 #include "render/Renderer.hpp"
 
 #include "core/Error.hpp"
-#include "core/LightSet.hpp"
+#include "core/lighting/LightSet.hpp"
 #include "render/Camera.hpp"
 #include "render/ShaderLibrary.hpp"
 

@@ -2,9 +2,9 @@
 // The OpenGL 4.5 core renderer. Context-agnostic: it loads GL entry points from whatever context
 // is current (Qt's or OSMesa's) through the loader it is given, and draws into the framebuffer
 // it is told to; it never assumes framebuffer 0.
-#include "core/ConeMap.hpp"
-#include "core/Image.hpp"
-#include "core/MedianCut.hpp"
+#include "core/cones/ConeMap.hpp"
+#include "core/image/Image.hpp"
+#include "core/lighting/MedianCut.hpp"
 #include "render/RenderSettings.hpp"
 
 #include <map>

@@ -1,4 +1,4 @@
-// The macro-surface plane of SPEC §1: width 1, height = aspect (H/W), centred, normal +z.
+// The macro-surface plane of ALGORITHMS.md §1: width 1, height = aspect (H/W), centred, normal +z.
 // Drawn as a 4-vertex triangle strip without vertex buffers.
 uniform mat4 u_viewProj;
 uniform float u_aspect;

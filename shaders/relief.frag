@@ -59,7 +59,7 @@ vec3 albedoAt(vec2 uv) {
     return c.rgb;
 }
 
-// The seed's shadow test (SPEC §3): start where the line from the hit toward the light enters the
+// The seed's shadow test (ALGORITHMS.md §3): start where the line from the hit toward the light enters the
 // volume and search down toward the hit with the method's own search; an earlier hit clearly
 // above the hit point is an occluder.
 float visibilityToward(vec2 uv, float t, vec3 L) {

@@ -61,7 +61,7 @@ float secantRefine(vec2 entry, vec2 stepUV, float ta, float tb) {
     return t;
 }
 
-// Cone stepping (SPEC §3): from a point above the surface, advance by c*h/(rho + c), h the
+// Cone stepping (ALGORITHMS.md §3): from a point above the surface, advance by c*h/(rho + c), h the
 // gap to the surface below, c the cone ratio there. Returns the bracket to refine. When the
 // cone steps end above the surface, linear steps carry on to the end of the volume.
 void coneSteps(vec2 entry, vec2 stepUV, out float tAbove, out float tInside) {

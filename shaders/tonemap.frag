@@ -9,7 +9,7 @@ uniform vec3 u_background;
 uniform vec2 u_offset;  // the target rectangle, in pixels
 uniform vec2 u_size;
 uniform bool u_envBackground;  // draw the probe where no relief is
-uniform sampler2D u_env;       // lat-long probe (SPEC §1), uploaded bottom row first
+uniform sampler2D u_env;       // lat-long probe (ALGORITHMS.md §1), uploaded bottom row first
 uniform mat4 u_invViewProj;
 uniform mat3 u_worldToProbe;
 

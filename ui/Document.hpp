@@ -2,7 +2,7 @@
 // The open project: its state, file, modified flag and undo history. Every parameter change
 // goes through edit(), which records an undoable snapshot (consecutive edits of the same
 // control merge, so a slider drag is one undo step).
-#include "core/Project.hpp"
+#include "core/project/Project.hpp"
 
 #include <QObject>
 #include <QString>

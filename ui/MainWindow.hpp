@@ -1,9 +1,9 @@
 #pragma once
 // The studio's main window: the viewport, the dock panels, menus, the project's life cycle
 // (New, Open, Save, Save As, recent projects, Save/Discard/Cancel) and the background jobs.
-#include "core/ConeMap.hpp"
-#include "core/Project.hpp"
-#include "core/ReliefInputs.hpp"
+#include "core/cones/ConeMap.hpp"
+#include "core/project/Project.hpp"
+#include "core/relief/ReliefInputs.hpp"
 
 #include <functional>
 #include <memory>

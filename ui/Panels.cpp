@@ -1,6 +1,6 @@
 #include "ui/Panels.hpp"
 
-#include "core/Method.hpp"
+#include "core/relief/Method.hpp"
 #include "ui/Document.hpp"
 #include "ui/JobManager.hpp"
 

@@ -6,7 +6,7 @@
 #include <QLineEdit>
 #include <QWidget>
 
-#include "core/Project.hpp"
+#include "core/project/Project.hpp"
 
 #include <functional>
 #include <memory>

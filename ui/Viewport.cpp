@@ -1,6 +1,6 @@
 #include "ui/Viewport.hpp"
 
-#include "core/LightSet.hpp"
+#include "core/lighting/LightSet.hpp"
 #include "render/Camera.hpp"
 #include "ui/Document.hpp"
 

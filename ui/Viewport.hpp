@@ -6,8 +6,8 @@
 // Responsiveness rule: while the user drags, a frame whose previous full-resolution cost was
 // over 40 ms is traced at a reduced scale (chosen so the expected cost is ~25 ms, never below a
 // quarter of the resolution); 150 ms after the last interaction a full-resolution frame refines it.
-#include "core/Image.hpp"
-#include "core/Project.hpp"
+#include "core/image/Image.hpp"
+#include "core/project/Project.hpp"
 #include "render/Renderer.hpp"
 
 #include <QElapsedTimer>

@@ -1,18 +1,18 @@
 // relievo-cli: batch and headless front end (OSMesa, no display needed).
 #include "cli/Parsing.hpp"
-#include "core/Albedo.hpp"
-#include "core/AtomicFile.hpp"
-#include "core/ColorMap.hpp"
-#include "core/ConeMapFile.hpp"
-#include "core/DemoScene.hpp"
+#include "core/image/Albedo.hpp"
+#include "core/image/AtomicFile.hpp"
+#include "core/image/ColorMap.hpp"
+#include "core/cones/ConeMapFile.hpp"
+#include "core/relief/DemoScene.hpp"
 #include "core/Error.hpp"
-#include "core/HitAccuracy.hpp"
-#include "core/ImageIO.hpp"
-#include "core/MedianCut.hpp"
-#include "core/NormalMap.hpp"
-#include "core/Probe.hpp"
-#include "core/Project.hpp"
-#include "core/ReliefInputs.hpp"
+#include "core/relief/HitAccuracy.hpp"
+#include "core/image/ImageIO.hpp"
+#include "core/lighting/MedianCut.hpp"
+#include "core/image/NormalMap.hpp"
+#include "core/lighting/Probe.hpp"
+#include "core/project/Project.hpp"
+#include "core/relief/ReliefInputs.hpp"
 #include "render/HeadlessContext.hpp"
 #include "render/Renderer.hpp"
 
@@ -557,7 +557,7 @@ int main(int argc, char** argv) {
     double nScale = 0.075;
     bool nTiling = false;
     DepthFlags nFlags;
-    auto* normals = app.add_subcommand("normals", "Normal map from a depth map (Sobel, SPEC §2)");
+    auto* normals = app.add_subcommand("normals", "Normal map from a depth map (Sobel, ALGORITHMS.md §2)");
     normals->add_option("--depth", nDepth, "Depth map")->required();
     nFlags.add(normals);
     normals->add_option("--depth-scale", nScale, "Relief depth in plane widths")->check(CLI::PositiveNumber)->capture_default_str();
@@ -569,7 +569,7 @@ int main(int argc, char** argv) {
     double rScale = 0.075;
     bool rTiling = false;
     DepthFlags rFlags;
-    auto* relief = app.add_subcommand("relief", "Packed relief texture: RGB = normal, A = depth (SPEC §2)");
+    auto* relief = app.add_subcommand("relief", "Packed relief texture: RGB = normal, A = depth (ALGORITHMS.md §2)");
     relief->add_option("--depth", rDepth, "Depth map")->required();
     rFlags.add(relief);
     relief->add_option("--normals", rNormals, "Supplied normal map (default: Sobel normals of the depth)");
@@ -581,7 +581,7 @@ int main(int argc, char** argv) {
     std::string lProbe, lOut, lExr, lOverlay, lSampler = "median-cut";
     int lCount = 128;
     bool lSky = false;
-    auto* lights = app.add_subcommand("lights", "Median-cut lights from an HDR probe (SPEC §5)");
+    auto* lights = app.add_subcommand("lights", "Median-cut lights from an HDR probe (ALGORITHMS.md §5)");
     lights->add_option("--probe", lProbe, "Lat-long probe (EXR, HDR, float TIFF)");
     lights->add_flag("--sky", lSky, "Use the procedural demo sky");
     lights->add_option("--count", lCount, "Number of lights (1..4096)")->check(CLI::Range(1, 4096))->capture_default_str();
@@ -607,7 +607,7 @@ int main(int argc, char** argv) {
     bool cTiling = false;
     int cThreads = 0;
     DepthFlags cFlags;
-    auto* conemap = app.add_subcommand("conemap", "Cone map (SPEC §4) as a float EXR: normal.x normal.y cone depth");
+    auto* conemap = app.add_subcommand("conemap", "Cone map (ALGORITHMS.md §4) as a float EXR: normal.x normal.y cone depth");
     conemap->add_option("--depth", cDepth, "Depth map")->required();
     cFlags.add(conemap);
     conemap->add_option("--kind", cKind, "relaxed or conservative")->capture_default_str();
@@ -772,7 +772,7 @@ int main(int argc, char** argv) {
             file.kind = co.kind;
             file.tiling = cTiling;
             file.sourceHash = hashDepth(dm.depth);
-            if (fileExtension(cOut) == ".png")  // 8-bit cone relief texture (SPEC §2)
+            if (fileExtension(cOut) == ".png")  // 8-bit cone relief texture (ALGORITHMS.md §2)
                 writeImage(cOut, packConeRelief8(file), {PixelFormat::UInt8});
             else
                 writeConeMapFile(cOut, file);

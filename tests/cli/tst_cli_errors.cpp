@@ -1,8 +1,8 @@
 // relievo-cli on bad input: every refusal must exit normally with a non-zero code, print one
 // "relievo-cli: error:" line naming the file or option and the problem, and leave no output
 // (neither the file nor a temporary) behind. Fixtures are written at run time.
-#include "core/Image.hpp"
-#include "core/ImageIO.hpp"
+#include "core/image/Image.hpp"
+#include "core/image/ImageIO.hpp"
 
 #include <QtTest>
 

@@ -1,6 +1,6 @@
-// Albedo from a flash / no-flash pair (SPEC §2): (If - Id) / Ic per pixel and channel,
+// Albedo from a flash / no-flash pair (ALGORITHMS.md §2): (If - Id) / Ic per pixel and channel,
 // clamped to [0,1], with errors that name both images when their sizes differ.
-#include "core/Albedo.hpp"
+#include "core/image/Albedo.hpp"
 #include "core/Error.hpp"
 
 #include "ErrorMessages.hpp"

@@ -1,10 +1,10 @@
 // Cone maps: the fast generator equals the brute force; cone stepping with either map, filtered
 // as the shader filters it, never passes the exact first intersection; relaxed >= conservative;
 // cancellation and the cache.
-#include "core/ConeMap.hpp"
-#include "core/ConeMapFile.hpp"
-#include "core/HeightField.hpp"
-#include "core/ReliefSearch.hpp"
+#include "core/cones/ConeMap.hpp"
+#include "core/cones/ConeMapFile.hpp"
+#include "core/relief/HeightField.hpp"
+#include "core/relief/ReliefSearch.hpp"
 
 #include <QtTest>
 
@@ -126,7 +126,7 @@ private slots:
         QCOMPARE(c.at(0, 0), float(std::min(1.0, std::hypot(p - 1 - h, row - 1 - h) / W)));
     }
 
-    // SPEC §4: tracing with the cone map never skips the exact first intersection. Cones are
+    // ALGORITHMS.md §4: tracing with the cone map never skips the exact first intersection. Cones are
     // read from the nearest texel, as the shader's GL_NEAREST sampler does. Every cone step that ends above the surface
     // is at or before the exact hit; the step that lands inside brackets it.
     void coneSteppingNeverPassesTheFirstHit_data() {

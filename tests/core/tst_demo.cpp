@@ -1,6 +1,6 @@
 // The procedural demo wall: deterministic, a real relief in [0,1], a valid colour, and
 // seamless when tiled (the wrap-around neighbours look like any other neighbours).
-#include "core/DemoScene.hpp"
+#include "core/relief/DemoScene.hpp"
 #include "core/Error.hpp"
 
 #include <QtTest>

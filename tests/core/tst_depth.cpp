@@ -1,9 +1,9 @@
-// Depth map loading (SPEC §1): value scaling per file type, clamping / normalising, channel
+// Depth map loading (ALGORITHMS.md §1): value scaling per file type, clamping / normalising, channel
 // selection, and the errors a person sees for bad input. Every file is written at run time
 // with known values and read back through loadDepthMap.
-#include "core/DepthMap.hpp"
+#include "core/image/DepthMap.hpp"
 #include "core/Error.hpp"
-#include "core/ImageIO.hpp"
+#include "core/image/ImageIO.hpp"
 
 #include <QDir>
 #include <QFile>

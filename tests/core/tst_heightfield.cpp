@@ -1,7 +1,7 @@
-// The height field surface (SPEC §1): bilinear interpolation of texel centres, clamped or
+// The height field surface (ALGORITHMS.md §1): bilinear interpolation of texel centres, clamped or
 // wrapped, and its exact first ray intersection, which every approximate method is measured
 // against, so it is itself checked against an independent brute-force search.
-#include "core/HeightField.hpp"
+#include "core/relief/HeightField.hpp"
 
 #include <QtTest>
 

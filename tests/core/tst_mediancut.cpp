@@ -1,9 +1,9 @@
-// Median cut (SPEC §5), probes (SPEC §1), light sets and SH9, against integrals and references.
+// Median cut (ALGORITHMS.md §5), probes (ALGORITHMS.md §1), light sets and SH9, against integrals and references.
 #include "ErrorMessages.hpp"
-#include "core/ImageIO.hpp"
-#include "core/LightSet.hpp"
-#include "core/MedianCut.hpp"
-#include "core/Probe.hpp"
+#include "core/image/ImageIO.hpp"
+#include "core/lighting/LightSet.hpp"
+#include "core/lighting/MedianCut.hpp"
+#include "core/lighting/Probe.hpp"
 
 #include <QtTest>
 
@@ -212,7 +212,7 @@ private slots:
         QVERIFY(contains(errorFrom([&] { probeFromImage(Image(1, 1, 3, 1.0f), "one.exr"); }), "twice as wide"));
         const Probe smallest = probeFromImage(Image(2, 1, 3, 1.0f), "two.exr");
         QCOMPARE(int(medianCut(smallest.radiance, 2).lights.lights.size()), 2);
-        // Two pixels of solid angle (2π/2)(π/1)·sin(π/2) each (the discrete weights of SPEC §1).
+        // Two pixels of solid angle (2π/2)(π/1)·sin(π/2) each (the discrete weights of ALGORITHMS.md §1).
         QVERIFY(relErr(medianCut(smallest.radiance, 1).lights.totalPower(), glm::dvec3(2 * M_PI * M_PI)) < 1e-9);
     }
 

@@ -1,4 +1,4 @@
-// Sobel normals (SPEC §2) and the normal / relief texture files that carry them.
+// Sobel normals (ALGORITHMS.md §2) and the normal / relief texture files that carry them.
 //
 // The analytic cases use depth ramps, whose Sobel gradient is exact: a ramp that grows by `a`
 // per texel gives gx (or gy) = 8a in the interior, so the normal is known in closed form.
@@ -6,8 +6,8 @@
 // where the surface falls, i.e. toward growing depth) on a non-square map, so a transposed
 // image, a flipped v axis or an axis scaled by H instead of W cannot pass.
 #include "core/Error.hpp"
-#include "core/ImageIO.hpp"
-#include "core/NormalMap.hpp"
+#include "core/image/ImageIO.hpp"
+#include "core/image/NormalMap.hpp"
 
 #include <QColor>
 #include <QImage>

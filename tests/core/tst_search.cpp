@@ -1,11 +1,11 @@
-// The CPU versions of the relief methods (SPEC §3), checked against closed forms on flat and
+// The CPU versions of the relief methods (ALGORITHMS.md §3), checked against closed forms on flat and
 // planar surfaces, against the exact first hit (HeightField::firstHit) on random smooth
-// fields, and on the constructed failure cases the SPEC asks the studio to show (binary
+// fields, and on the constructed failure cases the studio must show (binary
 // search alone taking a later crossing, linear search skipping a thin wall).
-#include "core/HeightField.hpp"
-#include "core/Method.hpp"
-#include "core/NormalMap.hpp"
-#include "core/ReliefSearch.hpp"
+#include "core/relief/HeightField.hpp"
+#include "core/relief/Method.hpp"
+#include "core/image/NormalMap.hpp"
+#include "core/relief/ReliefSearch.hpp"
 
 #include <QtTest>
 
@@ -26,7 +26,7 @@ Q_DECLARE_METATYPE(relievo::Method)
 
 namespace {
 
-// The view ray of SPEC §3 for a tangent-space view direction V (normalised here, V.z < 0):
+// The view ray of ALGORITHMS.md §3 for a tangent-space view direction V (normalised here, V.z < 0):
 // p(t) = (u, v, 0) + t (V.x s / -V.z, V.y s / -V.z, 1).
 ViewRay viewRay(double u0, double v0, double vx, double vy, double vz, double s) {
     const double l = std::sqrt(vx * vx + vy * vy + vz * vz);
@@ -194,7 +194,7 @@ void TestSearch::flatDepthClosedForms() {
 
 void TestSearch::slopeParallaxIsExactOnAPlane() {
     // On a tilted plane the tangent plane is the surface, so parallax with slope must land on
-    // the exact hit. This ties the Sobel normals' orientation (SPEC §2) to the ray's: with a
+    // the exact hit. This ties the Sobel normals' orientation (ALGORITHMS.md §2) to the ray's: with a
     // flipped n.x or n.y the step would go the wrong way.
     const int n = 64;
     const double s = 0.2;
@@ -294,7 +294,7 @@ void TestSearch::intervalWithinItsResolution() {
 void TestSearch::binaryAloneTakesALaterCrossing() {
     // Two thin walls. The ray enters the first before t = 0.5 and leaves it again, so it is
     // outside at t = 0.5; binary search over [0, 1] then keeps [0.5, 1] and converges to the
-    // second wall, skipping the first intersection (SPEC §3's "unsafe" method).
+    // second wall, skipping the first intersection (ALGORITHMS.md §3: "unsafe" method).
     const HeightField hf(wallMap({{19, 21}, {42, 44}}), false);
     const ReliefSearch search(hf);
     const ViewRay view = viewRay(0.1, 0.5, 4.0, 0.0, -1.0, 0.2);  // du = 0.8 per unit depth
@@ -352,7 +352,7 @@ void TestSearch::methodNamesRoundTrip() {
 }
 
 void TestSearch::stepDefaultsFollowTheSpec() {
-    // SPEC §3's seed defaults: N = 10 linear, M = 8 binary, K = 2 secant, K = 4 iterations.
+    // ALGORITHMS.md §3: seed defaults: N = 10 linear, M = 8 binary, K = 2 secant, K = 4 iterations.
     const StepCounts s;
     QCOMPARE(s.linear, 10);
     QCOMPARE(s.binary, 8);
@@ -368,7 +368,7 @@ void TestSearch::methodUsesTable_data() {
     QTest::addColumn<bool>("secant");
     QTest::addColumn<bool>("iterations");
     QTest::addColumn<bool>("searches");
-    // SPEC §3's table: which step counts each method reads, and which search along the ray;
+    // ALGORITHMS.md §3: table: which step counts each method reads, and which search along the ray;
     // row names are the documented method names (README).
     QTest::newRow("texture") << Method::Texture << false << false << false << false << false;
     QTest::newRow("normal") << Method::Normal << false << false << false << false << false;

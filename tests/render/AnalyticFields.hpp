@@ -1,6 +1,6 @@
 #pragma once
-// Height fields with known shapes, built from texel centres (SPEC §1).
-#include "core/Image.hpp"
+// Height fields with known shapes, built from texel centres (ALGORITHMS.md §1).
+#include "core/image/Image.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 // One OSMesa context and renderer per test process; frames with rays and hits read back.
-#include "core/Image.hpp"
-#include "core/NormalMap.hpp"
+#include "core/image/Image.hpp"
+#include "core/image/NormalMap.hpp"
 #include "render/HeadlessContext.hpp"
 #include "render/Renderer.hpp"
 

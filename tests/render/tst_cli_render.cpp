@@ -1,5 +1,5 @@
 // relievo-cli render end to end: the files it writes, read back by channel name.
-#include "core/ImageIO.hpp"
+#include "core/image/ImageIO.hpp"
 
 #include <QJsonArray>
 #include <QJsonDocument>

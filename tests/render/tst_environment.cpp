@@ -2,8 +2,8 @@
 // answer, SH9, and soft shadows of a block under a sun-like region.
 #include "AnalyticFields.hpp"
 #include "RenderFixture.hpp"
-#include "core/MedianCut.hpp"
-#include "core/Probe.hpp"
+#include "core/lighting/MedianCut.hpp"
+#include "core/lighting/Probe.hpp"
 
 #include <QtTest>
 

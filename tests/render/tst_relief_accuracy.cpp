@@ -2,9 +2,9 @@
 // with the bilinear height field, and against the CPU version of the same method.
 #include "AnalyticFields.hpp"
 #include "RenderFixture.hpp"
-#include "core/ConeMap.hpp"
-#include "core/HitAccuracy.hpp"
-#include "core/ReliefSearch.hpp"
+#include "core/cones/ConeMap.hpp"
+#include "core/relief/HitAccuracy.hpp"
+#include "core/relief/ReliefSearch.hpp"
 
 #include <QtTest>
 
@@ -85,7 +85,7 @@ private slots:
     void initTestCase() { gl = std::make_unique<RenderFixture>(); }
     void cleanupTestCase() { gl.reset(); }
 
-    // SPEC acceptance: relief and interval within one texel on >= 99% of covered pixels at
+    // Acceptance: relief and interval within one texel on >= 99% of covered pixels at
     // EL >= 45 with default steps, on the smooth fields.
     void smoothFieldsMatchExact_data() {
         QTest::addColumn<QString>("field");

@@ -1,7 +1,7 @@
 // Self-shadows, acne, silhouettes and the ray/hit buffers on geometry with known answers.
 #include "AnalyticFields.hpp"
 #include "RenderFixture.hpp"
-#include "core/HitAccuracy.hpp"
+#include "core/relief/HitAccuracy.hpp"
 #include "render/Camera.hpp"
 
 #include <QtTest>

@@ -1,0 +1,63 @@
+#pragma once
+// Everything one frame depends on besides the textures: method, steps, camera, light, display.
+// Plain data, shared by the renderer, the project files and the CLI.
+#include "core/relief/Method.hpp"
+
+#include <glm/vec3.hpp>
+
+namespace relievo {
+
+// Orbit camera around the plane's centre (ALGORITHMS.md §1 plane: width 1, height H/W, normal +z).
+struct OrbitCamera {
+    double azimuth = 30.0;    // degrees, from +u toward +v
+    double elevation = 60.0;  // degrees above the plane; 90 = straight down
+    double distance = 1.6;    // plane widths
+    double fovY = 45.0;       // vertical field of view, degrees
+    double panX = 0.0, panY = 0.0;  // target offset on the plane (plane units)
+};
+
+struct Light {
+    double azimuth = 135.0;   // direction toward the light, degrees
+    double elevation = 45.0;
+    bool isPoint = false;     // point light at `distance` from the centre (no falloff)
+    double distance = 2.0;
+    glm::vec3 color{1.0f};
+};
+
+struct Material {
+    float ambient = 0.1f;
+    float specular = 0.3f;
+    float shininess = 32.0f;
+};
+
+enum class ToneMap { Clamp, Reinhard, Aces };
+
+// How the relief is lit: the single point/distant light, a light set sampled from an HDR probe
+// (all lights in one pass, each with its relief self-shadow), or the probe's SH9 irradiance
+// (fast, unshadowed).
+enum class LightingMode { PointLight, LightSet, SH9 };
+
+// What the viewport shows: the lit result, or one of the inputs at the method's hit point.
+enum class DisplayMode { Shaded, Albedo, Normals, Depth, HitSteps };
+
+struct RenderSettings {
+    Method method = Method::Relief;
+    StepCounts steps;
+    double depthScale = 0.075;
+    bool tiling = false;
+    bool shadows = true;
+    double shadowEpsilon = -1.0;  // < 0: shadowEpsilon(method, steps)
+    OrbitCamera camera;
+    Light light;
+    Material material;
+    float exposure = 0.0f;  // EV
+    ToneMap toneMap = ToneMap::Clamp;
+    DisplayMode display = DisplayMode::Shaded;
+    LightingMode lighting = LightingMode::PointLight;
+    bool probeOnFloor = true;       // placement preset: floor (normal to the zenith) or wall
+    double probeRotation = 0.0;     // degrees about the probe's z, counter-clockwise from above
+    bool environmentBackground = false;  // draw the probe where no relief is
+    glm::vec3 background{0.05f, 0.055f, 0.06f};  // linear, shown where no relief is
+};
+
+}  // namespace relievo

@@ -1,0 +1,172 @@
+#include "core/relief/ReliefSearch.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace relievo {
+
+void ReliefSearch::linear(const ReliefRay& ray, int n, double& tAbove, double& tInside) const {
+    tAbove = 0.0;
+    tInside = 1.0;
+    for (int i = 0; i <= n; ++i) {
+        // float, as the shader computes it: ties on planes at exactly i/N resolve alike.
+        const double t = double(float(i) / float(n));
+        if (field_.f(ray, t) <= 0.0) {
+            tInside = t;
+            tAbove = i > 0 ? double(float(i - 1) / float(n)) : 0.0;
+            return;
+        }
+    }
+}
+
+double ReliefSearch::binary(const ReliefRay& ray, double lo, double hi, int halvings) const {
+    for (int i = 0; i < halvings; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        if (field_.f(ray, mid) <= 0.0) hi = mid;
+        else lo = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+double ReliefSearch::secant(const ReliefRay& ray, double ta, double tb, int steps) const {
+    if (tb <= ta) return tb;
+    double fa = field_.f(ray, ta), fb = field_.f(ray, tb);
+    double t = tb;
+    for (int i = 0; i < steps; ++i) {
+        const double denom = fa - fb;
+        if (denom <= 0.0) break;
+        t = ta + fa * (tb - ta) / denom;
+        const double ft = field_.f(ray, t);
+        if (ft > 0.0) ta = t, fa = ft;
+        else tb = t, fb = ft;
+        if (std::fabs(ft) < 1e-5) break;
+    }
+    return t;
+}
+
+void ReliefSearch::coneSteps(const ReliefRay& r, const StepCounts& steps, double& tAbove, double& tInside,
+                             ConeTrace* trace) const {
+    // Horizontal travel per unit depth, in plane widths (the cone ratio's units).
+    const double rho = std::hypot(r.du, r.dv * field_.aspect());
+    double t = 0.0, prev = 0.0;
+    bool inside = false;
+    for (int i = 0; i < steps.cone; ++i) {
+        const double h = field_.f(r, t);
+        if (h <= 0.0) {
+            inside = true;
+            break;
+        }
+        const double c = cones_ ? cones_->nearest(r.u0 + t * r.du, r.v0 + t * r.dv) : 0.0;
+        const double dt = rho + c > 0.0 ? c * h / (rho + c) : h;
+        prev = t;
+        t = std::min(t + dt, 1.0);
+        if (trace) trace->positions.push_back(t);
+    }
+    if (!inside) inside = field_.f(r, t) <= 0.0;
+    if (inside) {
+        tAbove = prev;
+        tInside = t;
+        if (trace) trace->landedInside = true, trace->bracketStart = prev, trace->bracketEnd = t;
+        return;
+    }
+    // Fallback: the cone steps ended above the surface; linear steps on to the end of the volume.
+    if (trace) trace->fellBack = true;
+    const double dt = (1.0 - t) / steps.linear;
+    tAbove = t;
+    tInside = 1.0;
+    for (int i = 1; i <= steps.linear; ++i) {
+        const double s = t + i * dt;
+        if (field_.f(r, s) <= 0.0) {
+            tInside = s;
+            tAbove = s - dt;
+            return;
+        }
+    }
+}
+
+void ReliefSearch::normalAt(double u, double v, double n[3]) const {
+    n[0] = 0, n[1] = 0, n[2] = 1;
+    if (!normals_ || normals_->empty()) return;
+    const Image& img = *normals_;
+    const int W = img.width, H = img.height;
+    const double X = u * W - 0.5, Yr = (1.0 - v) * H - 0.5;  // row coordinate from the top
+    const int i = int(std::floor(X)), j = int(std::floor(Yr));
+    const double fx = X - i, fy = Yr - j;
+    auto idx = [&](int a, int size) { return field_.tiling() ? ((a % size) + size) % size : std::clamp(a, 0, size - 1); };
+    double len = 0;
+    for (int c = 0; c < 3; ++c) {
+        const double a = img.at(idx(i, W), idx(j, H), c), b = img.at(idx(i + 1, W), idx(j, H), c);
+        const double d = img.at(idx(i, W), idx(j + 1, H), c), e = img.at(idx(i + 1, W), idx(j + 1, H), c);
+        n[c] = (a * (1 - fx) + b * fx) * (1 - fy) + (d * (1 - fx) + e * fx) * fy;
+        len += n[c] * n[c];
+    }
+    len = std::sqrt(len);
+    if (len > 0)
+        for (int c = 0; c < 3; ++c) n[c] /= len;
+}
+
+double ReliefSearch::normalZ(double u, double v) const {
+    double n[3];
+    normalAt(u, v, n);
+    return n[2];
+}
+
+SearchResult ReliefSearch::run(Method method, const ViewRay& view, const StepCounts& steps) const {
+    const ReliefRay& r = view.ray;
+    const double cosV = -view.viewZ;  // > 0
+    double t = 0.0;
+    switch (method) {
+    case Method::Texture:
+    case Method::Normal: t = 0.0; break;
+    case Method::Parallax: t = field_.sample(r.u0, r.v0); break;
+    case Method::ParallaxLimited: t = field_.sample(r.u0, r.v0) * cosV; break;
+    case Method::ParallaxSlope: {
+        // Intersect the ray with the tangent plane of the surface at the entry point.
+        double n[3];
+        normalAt(r.u0, r.v0, n);
+        const double d0 = field_.sample(r.u0, r.v0);
+        const double nv = n[0] * view.viewX + n[1] * view.viewY + n[2] * view.viewZ;
+        t = -nv > 1e-4 ? d0 * n[2] * cosV / -nv : d0;
+        t = std::clamp(t, 0.0, 1.0);
+        break;
+    }
+    case Method::ParallaxIterative:
+        for (int i = 0; i < steps.iterations; ++i) {
+            const double u = r.u0 + t * r.du, v = r.v0 + t * r.dv;
+            t += (field_.sample(u, v) - t) * normalZ(u, v) * cosV;
+            t = std::clamp(t, 0.0, 1.0);
+        }
+        break;
+    case Method::Linear: {
+        double a, b;
+        linear(r, steps.linear, a, b);
+        t = b;
+        break;
+    }
+    case Method::Binary: t = binary(r, 0.0, 1.0, steps.binary); break;
+    case Method::Relief: {
+        double a, b;
+        linear(r, steps.linear, a, b);
+        t = b > 0.0 ? binary(r, a, b, steps.binary) : 0.0;
+        break;
+    }
+    case Method::Interval: {
+        double a, b;
+        linear(r, steps.linear, a, b);
+        t = b > 0.0 ? secant(r, a, b, steps.secant) : 0.0;
+        break;
+    }
+    case Method::Cone:
+    case Method::ConeSecant:
+    case Method::ConeConservative: {
+        double a, b;
+        coneSteps(r, steps, a, b);
+        if (b <= 0.0) t = 0.0;
+        else t = method == Method::ConeSecant ? secant(r, a, b, steps.secant) : binary(r, a, b, steps.binary);
+        break;
+    }
+    }
+    return {t, r.u0 + t * r.du, r.v0 + t * r.dv};
+}
+
+}  // namespace relievo
