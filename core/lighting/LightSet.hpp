@@ -1,6 +1,7 @@
 #pragma once
 // Distant lights sampled from a probe: unit directions toward each light in the probe frame
 // (ALGORITHMS.md §1, before placement) and RGB powers (Σ radiance × solid angle over the light's region).
+#include "core/Limits.hpp"
 #include "core/image/Image.hpp"
 
 #include <glm/vec3.hpp>
@@ -14,9 +15,7 @@ struct SampledLight {
     glm::dvec3 power{0};
 };
 
-// The most lights a set may hold: the renderer keeps them in a float texture n texels wide, and
-// OpenGL 4.5 guarantees textures 16384 wide (GL_MAX_TEXTURE_SIZE >= 16384).
-inline constexpr int maxLightSetSize = 16384;
+inline constexpr int maxLightSetSize = limits::maxLightSetSize;
 
 struct LightSet {
     std::string sampler = "median-cut";

@@ -2,6 +2,7 @@
 
 #include "core/image/ColorMap.hpp"
 #include "core/Error.hpp"
+#include "core/Limits.hpp"
 #include "core/lighting/Probe.hpp"
 
 #include <algorithm>
@@ -169,7 +170,7 @@ template <class S> void splitAt(std::vector<CutRegion>& regions, int i, const S&
 
 template <class S> MedianCutResult cut(const Image& probe, int count, const S& sums, Progress* progress) {
     if (probe.width != 2 * probe.height || probe.height < 1) throw Error("median cut: the probe must be 2H x H");
-    if (count < 1 || count > 4096) throw Error("median cut: the light count must be between 1 and 4096");
+    if (count < 1 || count > limits::maxMedianCutLights) throw Error("median cut: the light count must be between 1 and " + std::to_string(limits::maxMedianCutLights));
     if (std::size_t(count) > std::size_t(probe.width) * probe.height)
         throw Error("median cut: " + std::to_string(count) + " lights need a probe of at least as many pixels");
     std::vector<CutRegion> regions{{0, 0, probe.width, probe.height}};

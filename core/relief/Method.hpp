@@ -1,5 +1,6 @@
 #pragma once
 // The per-pixel displacement methods of ALGORITHMS.md §3 and the step counts they share.
+#include "core/Limits.hpp"
 #include <array>
 #include <optional>
 #include <string>
@@ -41,7 +42,7 @@ struct StepCounts {
     int cone = 10;       // cone steps
     bool operator==(const StepCounts&) const = default;
 };
-inline constexpr int maxStepCount = 1024;
+inline constexpr int maxStepCount = limits::maxStepCount;
 
 enum class StepKind { Linear, Binary, Secant, Iterations, Cone };
 bool methodUses(Method m, StepKind k);
