@@ -60,7 +60,7 @@ ReliefInputs loadReliefInputs(const ReliefInputOptions& o, Progress* progress) {
         in.normals = loadNormalMap(o.normalsPath, o.depth.limits);
         checkAspect(in.depth, in.normals, o.normalsPath, "the normal map", depthName);
     }
-    if (in.normals.empty()) in.normals = computeNormals(in.depth, o.depthScale, o.tiling);
+    if (in.normals.empty() && o.computeNormals) in.normals = computeNormals(in.depth, o.depthScale, o.tiling);
     step(progress, 0.7);
     if (!o.colorPath.empty()) {
         ColorMap cm = loadColorMap(o.colorPath, o.depth.limits);

@@ -19,6 +19,7 @@ struct ReliefInputOptions {
     DepthOptions depth;
     double depthScale = 0.075;
     bool tiling = false;
+    bool computeNormals = true;  // false: normals stay empty unless a file supplies them
 };
 
 struct ReliefInputs {
