@@ -5,7 +5,7 @@ add_library(relievo_core STATIC
   relief/ReliefSearch.cpp
   cones/ConeMap.cpp cones/ConeMapFile.cpp
   lighting/LightSet.cpp lighting/MedianCut.cpp lighting/Probe.cpp
-  project/Project.cpp
+  project/Parameters.cpp project/Project.cpp
   scene/Scene.cpp)
 target_include_directories(relievo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relievo_core PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO nlohmann_json::nlohmann_json relievo_warnings)

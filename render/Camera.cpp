@@ -14,9 +14,12 @@ CameraMatrices cameraMatrices(const OrbitCamera& c, double viewportAspect) {
     CameraMatrices m;
     const glm::dvec3 target(c.panX, c.panY, 0.0);
     m.eye = target + c.distance * directionFromAngles(c.azimuth, c.elevation);
-    // Straight down, +v is up on screen; otherwise the world normal is.
-    const bool topDown = std::fabs(c.elevation - 90.0) < 1e-9;
-    const glm::dvec3 up = topDown ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+    // The screen's up is the world normal's projection onto the view plane, written out so it
+    // never degenerates: (−sin e cos a, −sin e sin a, cos e). Below the zenith it gives the
+    // same view as "z up"; at the zenith it is the horizontal direction away from the eye's
+    // azimuth, so the view passes EL 90 continuously and the azimuth still turns the picture.
+    const double a = glm::radians(c.azimuth), e = glm::radians(c.elevation);
+    const glm::dvec3 up(-std::sin(e) * std::cos(a), -std::sin(e) * std::sin(a), std::cos(e));
     m.view = glm::lookAt(m.eye, target, up);
     const double nearPlane = std::max(1e-3, c.distance * 0.01);
     m.projection = glm::perspective(glm::radians(c.fovY), viewportAspect, nearPlane, c.distance * 10.0 + 10.0);

@@ -15,7 +15,10 @@ struct CameraMatrices {
     glm::dvec3 eye{0.0};
 };
 
-// World space: the plane spans x in [-0.5, 0.5], y in [-aspect/2, aspect/2] at z = 0.
+// World space: the plane spans x in [-0.5, 0.5], y in [-aspect/2, aspect/2] at z = 0. The
+// screen's up is the world +z seen from the eye; at EL 90 (straight down) it is the horizontal
+// direction pointing away from the eye's azimuth, −(cos az, sin az, 0): the view is continuous
+// through the zenith, and at az = −90° (270°) +v is up and +u to the right.
 CameraMatrices cameraMatrices(const OrbitCamera& camera, double viewportAspect);
 
 // Position (w = 1) or direction toward the light (w = 0) in world space.

@@ -38,4 +38,6 @@ HeadlessContext::~HeadlessContext() {
 
 ProcLoader HeadlessContext::loader() { return &osmesaProc; }
 
+void* HeadlessContext::currentContext() { return OSMesaGetCurrentContext(); }
+
 }  // namespace relievo::render

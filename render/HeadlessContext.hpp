@@ -16,6 +16,8 @@ public:
     HeadlessContext& operator=(const HeadlessContext&) = delete;
 
     static ProcLoader loader();
+    // The OSMesa context current on this thread (for Renderer::initialize's context check).
+    static void* currentContext();
 
 private:
     struct Impl;

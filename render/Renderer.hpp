@@ -14,6 +14,11 @@
 namespace relievo::render {
 
 using ProcLoader = void* (*)(const char* name);
+// Answers an opaque handle of the context current on this thread (e.g. OSMesaGetCurrentContext,
+// or a captureless lambda returning QOpenGLContext::currentContext()).
+using CurrentContextQuery = void* (*)();
+
+struct GlContext;  // render-internal (GlObjects.hpp): a context's entry points
 
 // The textures of one relief: depth (1 channel), normals (3 channels, signed), colour (RGBA
 // linear with A = data mask, or empty for a neutral grey).
@@ -29,18 +34,32 @@ struct SceneTextures {
 };
 
 struct FrameStats {
-    double gpuMilliseconds = 0.0;  // GL_TIME_ELAPSED of the relief and display passes
+    // GL_TIME_ELAPSED of the relief and display passes of the frame `gpuFramesAgo` render()
+    // calls back (0: this one); -1 (and 0 ms) while no timed frame has finished yet.
+    double gpuMilliseconds = 0.0;
+    int gpuFramesAgo = -1;
 };
+
+// When render() learns its GPU time. Deferred never waits: it reports the newest timed frame
+// whose result is available (usually one or two frames back). Wait finishes the frame and
+// reports its own time (benchmarks, headless use), at the cost of a pipeline stall.
+enum class GpuTiming { Deferred, Wait };
 
 class Renderer {
 public:
     Renderer();
+    // Releases the GL objects like release(). GL objects can only be deleted in their context:
+    // with a `currentContext` query given to initialize(), the destructor deletes them only when
+    // that query answers the context they were made in (otherwise they are left to the driver,
+    // which frees them with the context); without one, destroy the renderer with its context
+    // current or call release() first.
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // With the target context current. Throws relievo::Error when GL 4.5 core is missing.
-    void initialize(ProcLoader loader);
+    // With the target context current. Throws relievo::Error when GL 4.5 core is missing (and
+    // then holds no GL objects).
+    void initialize(ProcLoader loader, CurrentContextQuery currentContext = nullptr);
     std::string glRendererName() const;
     std::string glVersion() const;
 
@@ -64,23 +83,25 @@ public:
 
     // Renders one frame into `targetFramebuffer` (width x height, display-referred sRGB).
     // With `withHits`, also fills the ray/hit buffers (a second pass without discards).
+    // Headless form: waits for the frame's own GPU time (GpuTiming::Wait).
     FrameStats render(const RenderSettings& settings, unsigned targetFramebuffer, int width, int height,
                       bool withHits = false);
 
     // The general form: draws into `rect` of the target (x, y from the bottom-left, GL style),
     // tracing rays at `renderScale` of its resolution (< 1 while the user drags) and upscaling.
+    // Interactive form: by default it never stalls on the GPU timer (GpuTiming::Deferred).
     struct Rect {
         int x = 0, y = 0, width = 0, height = 0;
     };
     FrameStats render(const RenderSettings& settings, unsigned targetFramebuffer, const Rect& rect, double renderScale,
-                      bool withHits = false);
+                      bool withHits = false, GpuTiming timing = GpuTiming::Deferred);
 
     // Fills a target with a linear colour (shown before any scene is loaded).
     void clearTarget(unsigned framebuffer, const glm::vec3& linearColor);
 
     // Read-backs of the last frame, row 0 = top of the picture.
     Image readRadiance() const;                       // RGBA linear, A = coverage
-    Image readDisplay(unsigned framebuffer) const;    // RGB in [0,1], sRGB-encoded
+    Image readDisplay(unsigned framebuffer) const;    // RGB in [0,1], sRGB-encoded: the last frame's rect
     Image readRays() const;                           // entry.u, entry.v, step.u, step.v
     Image readHits() const;                           // hit.u, hit.v, hit.t, valid
     Image readFetches() const;                        // depth fetches of each pixel's view ray
@@ -88,20 +109,27 @@ public:
     // Compiles every method's program now (otherwise they compile on first use).
     void compileAll();
 
-    // Releases GL objects; call with the context current, before it is destroyed.
+    // Releases GL objects; call with the context current, before it is destroyed. Idempotent.
     void release();
 
+    // The context the renderer was initialized in, for GL objects made beside it
+    // (OffscreenTarget). Null before initialize().
+    std::shared_ptr<const GlContext> glContext() const;
+
 private:
-    friend class OffscreenTarget;
     struct Impl;
     std::unique_ptr<Impl> d;
 };
 
-// An offscreen RGBA8 framebuffer to render the display image into (headless use).
+// An offscreen RGBA8 framebuffer to render the display image into (headless use), made in the
+// renderer's context (initialize() it first). Its GL objects follow the renderer's rule: they
+// are deleted with the target when that context is current.
 class OffscreenTarget {
 public:
     explicit OffscreenTarget(Renderer& renderer);
     ~OffscreenTarget();
+    OffscreenTarget(const OffscreenTarget&) = delete;
+    OffscreenTarget& operator=(const OffscreenTarget&) = delete;
     void resize(int width, int height);
     unsigned framebuffer() const;
 

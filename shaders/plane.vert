@@ -1,8 +1,6 @@
 // The macro-surface plane of ALGORITHMS.md §1: width 1, height = aspect (H/W), centred, normal +z.
 // Drawn as a 4-vertex triangle strip without vertex buffers.
-uniform mat4 u_viewProj;
-uniform float u_aspect;
-
+// u_viewProj and u_aspect come from the frame block (common.glsl).
 out vec2 v_uv;
 out vec3 v_world;
 

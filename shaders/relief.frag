@@ -8,29 +8,19 @@ layout(location = 1) out vec4 o_ray;    // entry.uv, step.uv
 layout(location = 2) out vec4 o_hit;    // hit.uv, hit t, valid
 layout(location = 3) out vec4 o_stats;  // depth fetches of the view ray
 
-uniform sampler2D u_normals;
-uniform sampler2D u_color;
-uniform bool u_hasColor;
-uniform vec3 u_eye;
-uniform float u_depthScale;
-uniform int u_iterations;
-uniform bool u_tiling;
-uniform bool u_hitsPass;
-uniform bool u_shadows;
-uniform float u_shadowEpsilon;
-uniform vec4 u_light;  // w = 0: direction toward the light; w = 1: position
-uniform vec3 u_lightColor;
-uniform float u_ambient;
-uniform float u_specular;
-uniform float u_shininess;
-uniform int u_display;  // 0 shaded, 1 albedo, 2 normals, 3 depth, 4 hit-steps heat map
-uniform int u_lighting;    // 0 point/distant light, 1 light set, 2 SH9 irradiance
-uniform int u_lightCount;
-uniform sampler2D u_lights;  // n x 2: row 0 world directions toward the lights, row 1 powers
-uniform vec3 u_sh[9];        // SH9 radiance coefficients, probe frame
-uniform mat3 u_worldToProbe;
+layout(binding = NORMAL_UNIT) uniform sampler2D u_normals;
+layout(binding = COLOR_UNIT) uniform sampler2D u_color;
+// The hits pass differs from the colour pass of the same frame by this alone.
+layout(location = HITS_PASS_LOCATION) uniform bool u_hitsPass;
 
-const float PI = 3.14159265358979;
+// Environment lights in the world (tangent) frame: direction toward the light, RGB power.
+struct EnvironmentLight {
+    vec4 direction;
+    vec4 power;
+};
+layout(std430, binding = LIGHTS_BINDING) readonly buffer EnvironmentLights {
+    EnvironmentLight u_lights[];  // u_lightCount of them
+};
 
 vec3 shIrradiance(vec3 nWorld) {
     vec3 n = u_worldToProbe * nWorld;
@@ -45,7 +35,7 @@ vec3 shIrradiance(vec3 nWorld) {
 vec3 normalAt(vec2 uv) {
     vec3 n = texture(u_normals, uv).xyz;
     float len = length(n);
-    return len > 1e-6 ? n / len : vec3(0.0, 0.0, 1.0);
+    return len > NORMAL_EPSILON ? n / len : vec3(0.0, 0.0, 1.0);
 }
 
 vec3 albedoAt(vec2 uv) {
@@ -64,7 +54,7 @@ vec3 albedoAt(vec2 uv) {
 // above the hit point is an occluder.
 float visibilityToward(vec2 uv, float t, vec3 L) {
 #if METHOD_SEARCHES
-    if (!u_shadows || L.z <= 1e-4) return 1.0;
+    if (!u_shadows || L.z <= HORIZON_EPSILON) return 1.0;
     vec2 lightStep = -vec2(L.x, L.y / u_aspect) * (u_depthScale / L.z);
     vec2 lightEntry = uv - t * lightStep;
     float tl = searchRay(lightEntry, lightStep);
@@ -76,7 +66,7 @@ float visibilityToward(vec2 uv, float t, vec3 L) {
 
 void main() {
     vec3 V = normalize(v_world - u_eye);  // from the eye into the surface
-    if (V.z >= -1e-6) discard;            // seen from below the plane
+    if (V.z >= -GRAZING_EPSILON) discard;  // seen from below the plane
     vec2 entry = v_uv;
     float cosV = -V.z;
     vec2 stepUV = vec2(V.x, V.y / u_aspect) * (u_depthScale / cosV);
@@ -92,7 +82,7 @@ void main() {
         vec3 n = normalAt(entry);
         float d0 = depthAt(entry);
         float nv = dot(n, V);
-        t = -nv > 1e-4 ? d0 * n.z * cosV / -nv : d0;
+        t = -nv > PARALLEL_EPSILON ? d0 * n.z * cosV / -nv : d0;
         t = clamp(t, 0.0, 1.0);
     }
 #elif METHOD == METHOD_PARALLAX_ITERATIVE
@@ -126,46 +116,46 @@ void main() {
     vec3 P = vec3(uv.x - 0.5, (uv.y - 0.5) * u_aspect, -u_depthScale * t);
     vec3 L = u_light.w > 0.5 ? normalize(u_light.xyz - P) : normalize(u_light.xyz);
 
-    if (u_display != 0) {
+    if (u_display != DISPLAY_SHADED) {
         vec3 shown;
-        if (u_display == 1) shown = albedo;
-        else if (u_display == 2) shown = n * 0.5 + 0.5;
-        else if (u_display == 3) shown = vec3(1.0 - t);
+        if (u_display == DISPLAY_ALBEDO) shown = albedo;
+        else if (u_display == DISPLAY_NORMALS) shown = n * 0.5 + 0.5;
+        else if (u_display == DISPLAY_DEPTH) shown = vec3(1.0 - t);
         else {
             // Heat map of the view ray's depth fetches: blue (few) to red (32 or more).
             float h = clamp(float(viewFetches) / 32.0, 0.0, 1.0);
             shown = clamp(vec3(1.5 - abs(4.0 * h - 3.0), 1.5 - abs(4.0 * h - 2.0), 1.5 - abs(4.0 * h - 1.0)), 0.0, 1.0);
         }
         // Display modes are already display values: undo the sRGB encoding the output applies.
-        o_color = vec4(mix(shown / 12.92, pow((shown + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), shown)), 1.0);
+        o_color = vec4(srgbDecode(shown), 1.0);
         o_ray = vec4(entry, stepUV);
         o_hit = vec4(uv, t, 1.0);
         return;
     }
 
-    if (u_lighting == 1) {
+    if (u_lighting == LIGHTING_LIGHT_SET) {
         // All the probe's lights in one pass: L = (ρ/π) Σ E_i max(0, n·l_i) V_i.
         vec3 sum = vec3(0.0);
         for (int i = 0; i < u_lightCount; ++i) {
-            vec3 Li = texelFetch(u_lights, ivec2(i, 0), 0).xyz;
-            if (Li.z <= 1e-4) continue;  // below the macro-surface's horizon
+            vec3 Li = u_lights[i].direction.xyz;
+            if (Li.z <= HORIZON_EPSILON) continue;  // below the macro-surface's horizon
             float ndl = dot(n, Li);
             if (ndl <= 0.0) continue;
-            sum += texelFetch(u_lights, ivec2(i, 1), 0).rgb * ndl * visibilityToward(uv, t, Li);
+            sum += u_lights[i].power.rgb * ndl * visibilityToward(uv, t, Li);
         }
         o_color = vec4(albedo / PI * sum, 1.0);
         o_ray = vec4(entry, stepUV);
         o_hit = vec4(uv, t, 1.0);
         return;
     }
-    if (u_lighting == 2) {
+    if (u_lighting == LIGHTING_SH9) {
         o_color = vec4(albedo / PI * shIrradiance(n), 1.0);  // unshadowed
         o_ray = vec4(entry, stepUV);
         o_hit = vec4(uv, t, 1.0);
         return;
     }
 
-    float visibility = L.z > 1e-4 ? visibilityToward(uv, t, L) : 1.0;
+    float visibility = L.z > HORIZON_EPSILON ? visibilityToward(uv, t, L) : 1.0;
     // The macro-surface gates the light: fades out as the light sinks below the plane.
     float macro = clamp(4.0 * L.z, 0.0, 1.0);
     float ndl = max(dot(n, L), 0.0);

@@ -1,12 +1,8 @@
 // Searches along a ray through the relief volume: p(t) = entry + t * step at depth t in [0,1].
 // Each function mirrors core/ReliefSearch.cpp step for step.
-uniform sampler2D u_depth;
-uniform sampler2D u_cone;  // cone ratios (plane widths per unit depth), nearest filter
-uniform float u_aspect;    // H/W
-uniform int u_coneSteps;
-uniform int u_linearSteps;
-uniform int u_binarySteps;
-uniform int u_secantSteps;
+// Step counts and u_aspect come from the frame block (common.glsl).
+layout(binding = DEPTH_UNIT) uniform sampler2D u_depth;
+layout(binding = CONE_UNIT) uniform sampler2D u_cone;  // cone ratios (plane widths per unit depth), nearest filter
 
 // Depth fetches made so far by this fragment (for the hit-steps heat map).
 int g_fetches = 0;
@@ -56,7 +52,7 @@ float secantRefine(vec2 entry, vec2 stepUV, float ta, float tb) {
         float ft = gapAt(entry, stepUV, t);
         if (ft > 0.0) { ta = t; fa = ft; }
         else { tb = t; fb = ft; }
-        if (abs(ft) < 1e-5) break;
+        if (abs(ft) < SECANT_TOLERANCE) break;
     }
     return t;
 }

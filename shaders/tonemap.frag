@@ -1,47 +1,34 @@
-// HDR radiance -> display: exposure, tone curve, sRGB encoding, background where uncovered.
+// HDR radiance -> display: exposure, tone curve, sRGB encoding, and the background (flat colour
+// or the probe) where the relief does not cover the pixel.
 in vec2 v_texcoord;
 out vec4 o_color;
 
-uniform sampler2D u_hdr;
-uniform float u_exposureScale;  // 2^EV
-uniform int u_toneMap;          // 0 clamp, 1 Reinhard, 2 ACES (Narkowicz fit)
-uniform vec3 u_background;
-uniform vec2 u_offset;  // the target rectangle, in pixels
-uniform vec2 u_size;
-uniform bool u_envBackground;  // draw the probe where no relief is
-uniform sampler2D u_env;       // lat-long probe (ALGORITHMS.md §1), uploaded bottom row first
-uniform mat4 u_invViewProj;
-uniform mat3 u_worldToProbe;
+layout(binding = HDR_UNIT) uniform sampler2D u_hdr;
+// Lat-long probe (ALGORITHMS.md §1), uploaded bottom row first, with mipmaps; sampled with
+// wrap in s (φ runs round) and clamp in t (the poles).
+layout(binding = ENVIRONMENT_UNIT) uniform sampler2D u_env;
 
-const float PI = 3.14159265358979;
-
+// The probe seen along the ray through `ndc`.
 vec3 environment(vec2 ndc) {
     vec4 a = u_invViewProj * vec4(ndc, -1.0, 1.0), b = u_invViewProj * vec4(ndc, 1.0, 1.0);
     vec3 d = normalize(u_worldToProbe * normalize(b.xyz / b.w - a.xyz / a.w));
     float theta = acos(clamp(d.z, -1.0, 1.0));
     float phi = atan(d.y, -d.x);  // direction (−sinθ cosφ, sinθ sinφ, cosθ)
-    return texture(u_env, vec2(phi / (2.0 * PI) + 0.5, 1.0 - theta / PI)).rgb;
-}
-
-vec3 toSrgb(vec3 c) {
-    c = clamp(c, 0.0, 1.0);
-    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+    vec2 uv = vec2(phi / (2.0 * PI) + 0.5, 1.0 - theta / PI);
+    // u jumps by 1 where φ wraps (±180°): screen derivatives taken across that column would pick
+    // the coarsest mip level. The true change of u is the jump's remainder, well under 1/2.
+    vec2 dx = dFdx(uv), dy = dFdy(uv);
+    dx.x -= round(dx.x);
+    dy.x -= round(dy.x);
+    return textureGrad(u_env, uv, dx, dy).rgb;
 }
 
 void main() {
-    vec4 hdr = texture(u_hdr, (gl_FragCoord.xy - u_offset) / u_size);
+    vec2 p = (gl_FragCoord.xy - u_offset) / u_size;
+    vec4 hdr = texture(u_hdr, p);
     vec3 c = vec3(0.0);
-    if (hdr.a > 0.0) {
-        c = hdr.rgb / hdr.a * u_exposureScale;  // coverage < 1 only where an upscaled edge blends
-        if (u_toneMap == 1) c = c / (1.0 + c);
-        else if (u_toneMap == 2) c = clamp((c * (2.51 * c + 0.03)) / (c * (2.43 * c + 0.59) + 0.14), 0.0, 1.0);
-    }
+    if (hdr.a > 0.0) c = toneCurve(hdr.rgb / hdr.a * u_exposureScale, u_toneMap);  // coverage < 1 only where an upscaled edge blends
     vec3 background = u_background;
-    if (u_envBackground) {
-        vec3 e = environment(((gl_FragCoord.xy - u_offset) / u_size) * 2.0 - 1.0) * u_exposureScale;
-        if (u_toneMap == 1) e = e / (1.0 + e);
-        else if (u_toneMap == 2) e = clamp((e * (2.51 * e + 0.03)) / (e * (2.43 * e + 0.59) + 0.14), 0.0, 1.0);
-        background = clamp(e, 0.0, 1.0);
-    }
-    o_color = vec4(toSrgb(mix(background, clamp(c, 0.0, 1.0), clamp(hdr.a, 0.0, 1.0))), 1.0);
+    if (u_envBackground) background = clamp(toneCurve(environment(p * 2.0 - 1.0) * u_exposureScale, u_toneMap), 0.0, 1.0);
+    o_color = vec4(srgbEncode(mix(background, clamp(c, 0.0, 1.0), clamp(hdr.a, 0.0, 1.0))), 1.0);
 }

@@ -1,5 +1,9 @@
-# The studio's widgets (Qt 6): main window, dock panels, viewport, jobs, documents.
+# The studio's widgets (Qt 6): main window, dock panels (one per file), viewport, and the
+# widget-free pipeline (Document, Scheduler, JobManager) that the tests drive without a display.
 find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGLWidgets Concurrent)
-add_library(relievo_ui STATIC Document.cpp JobManager.cpp MainWindow.cpp Panels.cpp Viewport.cpp)
+add_library(relievo_ui STATIC
+  Document.cpp JobManager.cpp Scheduler.cpp Thumbnails.cpp
+  MainWindow.cpp Viewport.cpp ParameterControls.cpp FileDropEdit.cpp ProbePreview.cpp
+  ModelPanel.cpp ProbePanel.cpp AlgorithmPanel.cpp StepsPanel.cpp JobsPanel.cpp)
 set_target_properties(relievo_ui PROPERTIES AUTOMOC ON)
 target_link_libraries(relievo_ui PUBLIC relievo_render Qt6::Widgets Qt6::OpenGLWidgets Qt6::Concurrent PRIVATE relievo_warnings)

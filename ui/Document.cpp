@@ -1,32 +1,30 @@
 #include "ui/Document.hpp"
 
+#include <QCoreApplication>
 #include <QUndoCommand>
 
 namespace relievo::ui {
 
 namespace {
 
-bool sameModel(const Project& a, const Project& b) {
-    return a.model == b.model && a.render.depthScale == b.render.depthScale && a.render.tiling == b.render.tiling;
-}
-
 class SnapshotCommand : public QUndoCommand {
 public:
-    SnapshotCommand(Document* doc, const QString& text, Project before, Project after, int mergeKey)
-        : QUndoCommand(text), doc_(doc), before_(std::move(before)), after_(std::move(after)), key_(mergeKey) {}
+    SnapshotCommand(Document* doc, const QString& text, Project before, Project after, UndoId merge)
+        : QUndoCommand(text), doc_(doc), before_(std::move(before)), after_(std::move(after)), merge_(merge) {}
     void undo() override { doc_->applySnapshot(before_); }
     void redo() override { doc_->applySnapshot(after_); }
-    int id() const override { return key_; }
+    int id() const override { return int(merge_); }
     bool mergeWith(const QUndoCommand* other) override {
-        auto* o = static_cast<const SnapshotCommand*>(other);
-        after_ = o->after_;
+        after_ = static_cast<const SnapshotCommand*>(other)->after_;
+        // Back where the step started (a slider dragged away and back): QUndoStack drops it.
+        setObsolete(after_ == before_);
         return true;
     }
 
 private:
     Document* doc_;
     Project before_, after_;
-    int key_;
+    UndoId merge_;
 };
 
 }  // namespace
@@ -42,17 +40,26 @@ Document::~Document() {
 }
 
 void Document::applySnapshot(const Project& p) {
-    const bool model = !sameModel(project_, p);
+    const ChangeSet changes = changeSet(project_, p);
     project_ = p;
-    if (model) emit modelChanged();
-    emit changed();
+    if (!changes.empty()) emit changed(changes);
 }
 
-void Document::edit(const QString& text, const std::function<void(Project&)>& change, int mergeKey) {
+void Document::edit(const QString& text, const std::function<void(Project&)>& change, UndoId merge) {
     Project after = project_;
     change(after);
-    if (after == project_) return;
-    undo_.push(new SnapshotCommand(this, text, project_, after, mergeKey));
+    if (after == project_) return;  // defaulted ==: every field counts
+    undo_.push(new SnapshotCommand(this, text, project_, after, merge));
+}
+
+void Document::setParameter(Param id, double value) {
+    const Parameter& p = parameter(id);
+    edit(QCoreApplication::translate("relievo::Parameters", p.label), [&](Project& q) { p.set(q, value); }, p.undo);
+}
+
+void Document::setText(Param id, const std::string& value) {
+    const Parameter& p = parameter(id);
+    edit(QCoreApplication::translate("relievo::Parameters", p.label), [&](Project& q) { p.text(q) = value; }, p.undo);
 }
 
 void Document::setViewWithoutUndo(const OrbitCamera& camera, const Light& light) {
@@ -60,18 +67,18 @@ void Document::setViewWithoutUndo(const OrbitCamera& camera, const Light& light)
         viewStart_ = project_;
         viewMoving_ = true;
     }
-    project_.render.camera = camera;
-    project_.render.light = light;
-    emit changed();
+    Project after = project_;
+    after.render.camera = camera;
+    after.render.light = light;
+    applySnapshot(after);
 }
 
-void Document::commitView(const QString& text, int mergeKey) {
+void Document::commitView(const QString& text, UndoId merge) {
     if (!viewMoving_) return;
     viewMoving_ = false;
-    Project after = project_;
-    if (after == viewStart_) return;
-    project_ = viewStart_;
-    undo_.push(new SnapshotCommand(this, text, viewStart_, after, mergeKey));
+    if (project_ == viewStart_) return;
+    // The project already shows the end of the drag: redo() applies it again, changing nothing.
+    undo_.push(new SnapshotCommand(this, text, viewStart_, project_, merge));
 }
 
 void Document::reset(const Project& project, const QString& path) {
@@ -84,17 +91,14 @@ void Document::reset(const Project& project, const QString& path) {
         emit filePathChanged(path);
     }
     undo_.setClean();
-    emit modelChanged();
-    emit changed();
+    emit changed(ChangeSet::all());
     emit modifiedChanged(false);
 }
 
 void Document::setDerived(const std::function<void(Project&)>& change) {
     Project p = project_;
     change(p);
-    if (p == project_) return;
-    project_ = p;
-    emit changed();
+    applySnapshot(p);
 }
 
 void Document::markModified() {

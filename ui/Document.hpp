@@ -1,7 +1,11 @@
 #pragma once
 // The open project: its state, file, modified flag and undo history. Every parameter change
-// goes through edit(), which records an undoable snapshot (consecutive edits of the same
-// control merge, so a slider drag is one undo step).
+// goes through edit(), which records an undoable snapshot and announces a typed change set
+// (which parameters changed, which derived products that invalidates), so a camera drag
+// repaints the view and touches nothing else. Consecutive edits with the same UndoId merge into
+// one step (a slider drag), and a merged step that comes back to where it started is dropped
+// (Tiled's ChangeValue commands do the same).
+#include "core/project/Parameters.hpp"
 #include "core/project/Project.hpp"
 
 #include <QObject>
@@ -23,15 +27,17 @@ public:
     bool isModified() const { return !undo_.isClean() || dirtyWithoutUndo_; }
     QUndoStack* undoStack() { return &undo_; }
 
-    // Records `change` applied to a copy of the project as one undo step named `text`.
-    // `mergeKey` >= 0 merges with the previous edit of the same key.
-    void edit(const QString& text, const std::function<void(Project&)>& change, int mergeKey = -1);
+    // Records `change` applied to a copy of the project as one undo step named `text`; nothing
+    // when it changes nothing. `merge` other than None merges with the previous step of that id.
+    void edit(const QString& text, const std::function<void(Project&)>& change, UndoId merge = UndoId::None);
+    // One parameter of the table, with the table's label and undo id.
+    void setParameter(Param id, double value);
+    void setText(Param id, const std::string& value);
 
     // Camera and light moves in the viewport: applied without an undo step each mouse event;
     // call commitView() when the drag ends to record one step.
     void setViewWithoutUndo(const OrbitCamera& camera, const Light& light);
-    // `mergeKey` >= 0 merges with the previous step of the same key (wheel notches).
-    void commitView(const QString& text, int mergeKey = -1);
+    void commitView(const QString& text, UndoId merge = UndoId::None);
 
     // Replaces everything (New, Open): clears history; `path` empty for an unsaved document.
     void reset(const Project& project, const QString& path);
@@ -46,8 +52,8 @@ public:
     void applySnapshot(const Project& p);
 
 signals:
-    void changed();          // any field of the project
-    void modelChanged();     // the inputs (images or their options) changed: reload
+    // What changed; never emitted for an edit that changed nothing.
+    void changed(const relievo::ChangeSet& changes);
     void modifiedChanged(bool modified);
     void filePathChanged(const QString& path);
 
@@ -61,3 +67,5 @@ private:
 };
 
 }  // namespace relievo::ui
+
+Q_DECLARE_METATYPE(relievo::ChangeSet)

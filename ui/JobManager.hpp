@@ -31,10 +31,11 @@ public:
     };
 
     // Starts `work` on the pool. On success `onDone` runs on the GUI thread with the result;
-    // on failure `onError` gets the message. Returns the job's id.
+    // on failure `onError` gets the message; a cancelled job calls `onCancelled`. Exactly one of
+    // them runs, before jobFinished. Returns the job's id.
     template <class T>
     int start(const QString& name, std::function<T(Progress&)> work, std::function<void(T)> onDone,
-              std::function<void(QString)> onError = {});
+              std::function<void(QString)> onError = {}, std::function<void()> onCancelled = {});
 
     void cancel(int id);
     void cancelAll();
@@ -73,7 +74,7 @@ private:
 
 template <class T>
 int JobManager::start(const QString& name, std::function<T(Progress&)> work, std::function<void(T)> onDone,
-                      std::function<void(QString)> onError) {
+                      std::function<void(QString)> onError, std::function<void()> onCancelled) {
     const int id = nextId_++;
     auto error = std::make_shared<QString>();
     auto* watcher = new QFutureWatcher<T>(this);
@@ -99,12 +100,13 @@ int JobManager::start(const QString& name, std::function<T(Progress&)> work, std
         it->second.progress = v / 1000.0;
         emit jobProgress(id, it->second.progress);
     });
-    connect(watcher, &QFutureWatcher<T>::finished, this, [this, id, watcher, error, onDone, onError]() {
+    connect(watcher, &QFutureWatcher<T>::finished, this, [this, id, watcher, error, onDone, onError, onCancelled]() {
         const QString jobName = jobs_.count(id) ? jobs_[id].name : QString();
         jobs_.erase(id);
         QFuture<T> f = watcher->future();
         watcher->deleteLater();
         if (f.isCanceled() || (f.resultCount() == 0 && error->isEmpty())) {
+            if (onCancelled) onCancelled();
             emit jobFinished(id, jobName, false, tr("cancelled"));
         } else if (!error->isEmpty()) {
             if (onError) onError(*error);

@@ -1,124 +1,46 @@
 #include "ui/MainWindow.hpp"
 
-#include "core/cones/ConeMapFile.hpp"
 #include "core/Error.hpp"
-#include "core/image/ImageIO.hpp"
-#include "core/lighting/MedianCut.hpp"
-#include "core/image/NormalMap.hpp"
-#include "core/lighting/Probe.hpp"
+#include "core/image/AtomicFile.hpp"
 #include "core/project/Project.hpp"
+#include "ui/AlgorithmPanel.hpp"
 #include "ui/Document.hpp"
 #include "ui/JobManager.hpp"
-#include "ui/Panels.hpp"
+#include "ui/JobsPanel.hpp"
+#include "ui/ModelPanel.hpp"
+#include "ui/ProbePanel.hpp"
+#include "ui/Scheduler.hpp"
+#include "ui/StepsPanel.hpp"
 #include "ui/Viewport.hpp"
-#include "render/Renderer.hpp"
 
 #include <QAction>
 #include <QApplication>
+#include <QBuffer>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
-#include <QSaveFile>
-#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
 #include <QUndoStack>
 
 #include <algorithm>
-#include <cmath>
 
 namespace relievo::ui {
 
-namespace {
-
-QImage greyThumb(const Image& depth) {
-    const int step = std::max(1, std::max(depth.width, depth.height) / 128);
-    QImage img(depth.width / step, depth.height / step, QImage::Format_Grayscale8);
-    for (int y = 0; y < img.height(); ++y) {
-        uchar* row = img.scanLine(y);
-        for (int x = 0; x < img.width(); ++x) row[x] = uchar(std::lround((1.0f - depth.at(x * step, y * step)) * 255.0f));
-    }
-    return img;
-}
-
-QImage colourThumb(const Image& rgba) {
-    if (rgba.empty()) return {};
-    const int step = std::max(1, std::max(rgba.width, rgba.height) / 128);
-    QImage img(rgba.width / step, rgba.height / step, QImage::Format_RGB32);
-    auto enc = [](float c) {
-        c = std::clamp(c, 0.0f, 1.0f);
-        c = c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-        return int(std::lround(c * 255.0f));
-    };
-    for (int y = 0; y < img.height(); ++y)
-        for (int x = 0; x < img.width(); ++x) {
-            const int sx = x * step, sy = y * step;
-            if (rgba.at(sx, sy, 3) < 0.5f) img.setPixel(x, y, qRgb(255, 0, 255));  // no data
-            else img.setPixel(x, y, qRgb(enc(rgba.at(sx, sy, 0)), enc(rgba.at(sx, sy, 1)), enc(rgba.at(sx, sy, 2))));
-        }
-    return img;
-}
-
-LoadedModel loadModelFor(const Project& project, Progress& progress) {
-    LoadedModel m;
-    m.inputs = loadReliefInputs(reliefInputOptions(project), &progress);
-    const Image& d = m.inputs.depth;
-    const auto [lo, hi] = std::minmax_element(d.pixels.begin(), d.pixels.end());
-    QString bits;
-    if (!project.model.demo && !project.model.depthPath.empty()) {
-        try {
-            const ImageInfo info = probeImage(project.model.depthPath);
-            bits = info.isFloat ? QObject::tr("%1-bit float").arg(info.bitsPerChannel)
-                                : QObject::tr("%1-bit").arg(info.bitsPerChannel);
-        } catch (const Error&) {
-        }
-    } else {
-        bits = QObject::tr("procedural");
-    }
-    m.info = QObject::tr("%1 × %2, %3, depth %4 … %5").arg(d.width).arg(d.height).arg(bits).arg(*lo, 0, 'f', 3).arg(*hi, 0, 'f', 3);
-    for (const std::string& w : m.inputs.warnings) m.info += "\n⚠ " + QString::fromStdString(w);
-    m.depthThumb = greyThumb(d);
-    m.colorThumb = colourThumb(m.inputs.color);
-    if (!project.model.conePath.empty()) {
-        ConeMapFile f = readConeMapFile(project.model.conePath);
-        if (f.sourceHash != hashDepth(d))
-            throw Error("'" + project.model.conePath + "': this cone map was made from another depth map");
-        if (f.tiling != project.render.tiling)
-            throw Error("'" + project.model.conePath + "': this cone map was made " +
-                        (f.tiling ? "for a tiling texture" : "for a non-tiling texture") + ", unlike the model");
-        m.cone = std::move(f.cone);
-        m.coneKind = f.kind;
-    }
-    return m;
-}
-
-Project demoProject() { return Project{}; }
-
-}  // namespace
-
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), doc_(new Document(this)), jobs_(new JobManager(this)) {
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent), doc_(new Document(this)), jobs_(new JobManager(this)), scheduler_(new Scheduler(doc_, jobs_, this)) {
     setObjectName("RelievoMainWindow");
     setAcceptDrops(true);
     setDockNestingEnabled(true);
-    viewport_ = new Viewport(doc_, this);
+    viewport_ = new Viewport(doc_, scheduler_, this);
     setCentralWidget(viewport_);
-
-    fileLabel_ = new QLabel;
-    sizeLabel_ = new QLabel;
-    modeLabel_ = new QLabel;
-    glLabel_ = new QLabel;
-    jobLabel_ = new QLabel;
-    statusBar()->addWidget(fileLabel_);
-    statusBar()->addWidget(sizeLabel_);
-    statusBar()->addWidget(modeLabel_);
-    statusBar()->addPermanentWidget(jobLabel_);
-    statusBar()->addPermanentWidget(glLabel_);
 
     askForMovedFile = [this](const QString& role, const QString& missing) {
         QMessageBox::information(this, tr("Image not found"),
@@ -131,15 +53,52 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), doc_(new Document
                                         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save));
     };
 
+    buildStatusBar();
     buildDocks();
     buildMenus();
     defaultState_ = saveState();
 
-    connect(doc_, &Document::modelChanged, this, &MainWindow::loadModel);
-    connect(doc_, &Document::changed, this, &MainWindow::ensureConeMaps);
-    connect(doc_, &Document::changed, this, &MainWindow::updateEnvironment);
     connect(doc_, &Document::modifiedChanged, this, &MainWindow::updateTitle);
     connect(doc_, &Document::filePathChanged, this, &MainWindow::updateTitle);
+    connect(scheduler_, &Scheduler::failed, this, &MainWindow::showError);
+    connect(scheduler_, &Scheduler::requestEnded, this, [this](bool, bool cancelled) {
+        if (cancelled && scheduler_->scene()) statusBar()->showMessage(tr("Loading stopped; showing the previous model"), 8000);
+    });
+    connect(scheduler_, &Scheduler::sceneChanged, this, [this] {
+        if (const auto s = scheduler_->scene()) sizeLabel_->setText(tr("%1 × %2").arg(s->textures->depth.width).arg(s->textures->depth.height));
+    });
+
+    QSettings settings;
+    restoreGeometry(settings.value("window/geometry").toByteArray());
+    restoreState(settings.value("window/state").toByteArray());
+    if (!settings.contains("window/geometry")) resize(1400, 900);
+
+    doc_->reset(Project{}, QString());  // the demo scene
+    updateTitle();
+}
+
+MainWindow::~MainWindow() {
+    jobs_->cancelAll();
+    jobs_->waitForAll();
+}
+
+bool MainWindow::modelReady() const { return scheduler_->scene() && scheduler_->ready(); }
+
+void MainWindow::requestModel(const QString& text, const std::function<void(Project&)>& change) {
+    scheduler_->requestModel(text, change);
+}
+
+void MainWindow::buildStatusBar() {
+    fileLabel_ = new QLabel;
+    sizeLabel_ = new QLabel;
+    modeLabel_ = new QLabel;
+    glLabel_ = new QLabel;
+    jobLabel_ = new QLabel;
+    statusBar()->addWidget(fileLabel_);
+    statusBar()->addWidget(sizeLabel_);
+    statusBar()->addWidget(modeLabel_);
+    statusBar()->addPermanentWidget(jobLabel_);
+    statusBar()->addPermanentWidget(glLabel_);
     connect(viewport_, &Viewport::glReady, this, [this](const QString& r) { glLabel_->setText(r); });
     connect(viewport_, &Viewport::renderError, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
     connect(viewport_, &Viewport::lightModeChanged, this, [this](bool on) {
@@ -156,39 +115,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), doc_(new Document
         for (const auto& [id, j] : all) sum += j.progress;
         jobLabel_->setText(tr("%n job(s) running, %1%", "", int(all.size())).arg(int(100 * sum / all.size())));
     };
-    connect(jobs_, &JobManager::jobFinished, this, [this](int id, const QString&, bool ok) {
-        if (id == normalsJob_) normalsJob_ = 0;
-        if (id == environmentJob_) {
-            environmentJob_ = 0;
-            if (!ok) environmentApplied_ = false;
-        }
-        for (int& cone : coneJob_)  // one handler for all cone jobs (not one connection per job)
-            if (cone == id) cone = 0;
-        if (id != loadJob_) return;
-        loadJob_ = 0;
-        pendingModel_.reset();
-        if (!ok) {
-            modelReady_ = shown_ != nullptr;  // cancelled: the previous model stays on screen
-            modelPanel_->refresh();           // and the panel shows the document again
-            if (shown_) statusBar()->showMessage(tr("Loading stopped; showing the previous model"), 8000);
-        }
-    });
     connect(jobs_, &JobManager::jobStarted, this, jobSummary);
     connect(jobs_, &JobManager::jobProgress, this, jobSummary);
     connect(jobs_, &JobManager::jobFinished, this, jobSummary);
-
-    QSettings settings;
-    restoreGeometry(settings.value("window/geometry").toByteArray());
-    restoreState(settings.value("window/state").toByteArray());
-    if (!settings.contains("window/geometry")) resize(1400, 900);
-
-    doc_->reset(demoProject(), QString());
-    updateTitle();
-}
-
-MainWindow::~MainWindow() {
-    jobs_->cancelAll();
-    jobs_->waitForAll();
 }
 
 void MainWindow::buildDocks() {
@@ -200,20 +129,14 @@ void MainWindow::buildDocks() {
         addDockWidget(area, d);
         return d;
     };
-    modelPanel_ = new ModelPanel(doc_, [this](const QString& text, const std::function<void(Project&)>& change) {
-        requestModel(text, change);
-    });
+    modelPanel_ = new ModelPanel(doc_, scheduler_);
     auto* model = dock(modelPanel_, tr("Model"), "modelDock", Qt::LeftDockWidgetArea);
-    probePanel_ = new ProbePanel(doc_);
-    auto* probe = dock(probePanel_, tr("Probe"), "probeDock", Qt::LeftDockWidgetArea);
-    auto* algorithm = dock(new AlgorithmPanel(doc_), tr("Algorithm"), "algorithmDock", Qt::RightDockWidgetArea);
-    auto* steps = dock(new StepsPanel(doc_), tr("Step parameters"), "stepsDock", Qt::RightDockWidgetArea);
-    auto* jobsDock = dock(new JobsPanel(jobs_), tr("Jobs"), "jobsDock", Qt::RightDockWidgetArea);
+    auto* probe = dock(new ProbePanel(doc_, scheduler_), tr("Probe"), "probeDock", Qt::LeftDockWidgetArea);
+    dock(new AlgorithmPanel(doc_), tr("Algorithm"), "algorithmDock", Qt::RightDockWidgetArea);
+    dock(new StepsPanel(doc_), tr("Step parameters"), "stepsDock", Qt::RightDockWidgetArea);
+    dock(new JobsPanel(jobs_), tr("Jobs"), "jobsDock", Qt::RightDockWidgetArea);
     tabifyDockWidget(model, probe);
     model->raise();
-    Q_UNUSED(algorithm);
-    Q_UNUSED(steps);
-    Q_UNUSED(jobsDock);
 }
 
 void MainWindow::buildMenus() {
@@ -267,252 +190,6 @@ void MainWindow::resetLayout() {
     for (QDockWidget* d : findChildren<QDockWidget*>()) d->show();
 }
 
-QImage coneThumb(const Image& cone) {
-    const int step = std::max(1, std::max(cone.width, cone.height) / 128);
-    QImage img(cone.width / step, cone.height / step, QImage::Format_Grayscale8);
-    float peak = 1e-6f;
-    for (float c : cone.pixels) peak = std::max(peak, c);
-    for (int y = 0; y < img.height(); ++y) {
-        uchar* row = img.scanLine(y);
-        for (int x = 0; x < img.width(); ++x) row[x] = uchar(std::lround(std::sqrt(cone.at(x * step, y * step) / peak) * 255.0f));
-    }
-    return img;
-}
-
-namespace {
-struct EnvironmentResult {
-    std::shared_ptr<const LightSet> lights;
-    SH9 sh;
-    std::shared_ptr<const Image> probe;
-    QImage overlay;
-    QString info;
-};
-
-EnvironmentResult computeEnvironment(const ProbeInputs& in, Progress& progress) {
-    EnvironmentResult r;
-    QStringList notes;
-    Image probe;
-    if (in.demoSky) {
-        SkyParameters sp;
-        sp.sunAzimuth = in.sunAzimuth, sp.sunElevation = in.sunElevation, sp.turbidity = in.turbidity;
-        probe = makeSkyProbe(2 * demoSkyHeight, demoSkyHeight, sp);
-        notes << QObject::tr("demo sky, sun at %1°, %2°").arg(in.sunAzimuth, 0, 'f', 0).arg(in.sunElevation, 0, 'f', 0);
-    } else if (!in.probePath.empty()) {
-        Probe p = loadProbe(in.probePath);
-        for (const auto& w : p.warnings) notes << QString::fromStdString(w);
-        probe = std::move(p.radiance);
-        notes << QObject::tr("%1 × %2 probe").arg(probe.width).arg(probe.height);
-    }
-    step(&progress, 0.3);
-    MedianCutResult cut;
-    if (!in.lightSetPath.empty()) {
-        cut.lights = loadLightSetFile(in.lightSetPath);
-        notes << QObject::tr("%n saved light(s)", "", int(cut.lights.lights.size()));
-    } else if (!probe.empty()) {
-        cut = medianCut(probe, std::min<int>(in.lightCount, int(probe.pixels.size() / 3)), &progress);
-        notes << QObject::tr("%n median-cut light(s)", "", int(cut.lights.lights.size()));
-    }
-    r.lights = std::make_shared<const LightSet>(std::move(cut.lights));
-    if (probe.empty()) r.sh = projectSH9(*r.lights);  // a saved light set alone still has an SH9
-    if (!probe.empty()) {
-        r.sh = projectSH9(probe);
-        const Image overlay = medianCutOverlay(probe, cut, in.previewExposure);
-        QImage img(overlay.width, overlay.height, QImage::Format_RGB888);
-        for (int y = 0; y < overlay.height; ++y) {
-            uchar* row = img.scanLine(y);
-            for (int x = 0; x < overlay.width; ++x)
-                for (int c = 0; c < 3; ++c) row[x * 3 + c] = uchar(std::lround(std::clamp(overlay.at(x, y, c), 0.0f, 1.0f) * 255.0f));
-        }
-        r.overlay = img.width() > 1024 ? img.scaledToWidth(1024, Qt::SmoothTransformation) : img;
-        const glm::dvec3 total = probeIntegral(probe);
-        notes << QObject::tr("integral %1 %2 %3").arg(total.x, 0, 'g', 4).arg(total.y, 0, 'g', 4).arg(total.z, 0, 'g', 4);
-        r.probe = std::make_shared<const Image>(std::move(probe));
-    }
-    r.info = notes.join("\n");
-    return r;
-}
-}  // namespace
-
-void MainWindow::updateEnvironment() {
-    const ProbeInputs in = doc_->project().probe;
-    // The markers are a view toggle (the viewport reads them from the project): no new median cut.
-    auto sameSource = [](ProbeInputs a, ProbeInputs b) {
-        a.markers = b.markers = false;
-        return a == b;
-    };
-    if (environmentApplied_ && sameSource(in, appliedProbe_)) return;
-    if (environmentJob_) jobs_->cancel(environmentJob_);
-    appliedProbe_ = in;
-    environmentApplied_ = true;
-    if (!in.hasSource()) {
-        viewport_->setEnvironment(nullptr, SH9{});
-        probePanel_->setPreview(nullptr, QImage(), QString());
-        return;
-    }
-    environmentJob_ = jobs_->start<EnvironmentResult>(
-        tr("Median cut (%n light(s))", "", in.lightCount), [in](Progress& p) { return computeEnvironment(in, p); },
-        [this](EnvironmentResult r) {
-            environmentJob_ = 0;
-            viewport_->setEnvironment(r.lights, r.sh, r.probe);
-            probePanel_->setPreview(r.probe, r.overlay, r.info);
-        },
-        [this](const QString& message) {
-            // Not retried on every later change (a camera drag emits one per mouse move, and each
-            // failure would raise the same message box again): a change of the probe inputs retries.
-            environmentJob_ = 0;
-            viewport_->setEnvironment(nullptr, SH9{});  // not the previous probe's lights
-            probePanel_->setPreview(nullptr, QImage(), QString());
-            showError(message);
-        });
-}
-
-void MainWindow::cancelConeJobs() {
-    for (int& id : coneJob_) {
-        if (id) jobs_->cancel(id);
-        id = 0;
-    }
-}
-
-void MainWindow::ensureConeMaps() {
-    if (!shown_) return;
-    const Project& p = doc_->project();
-    bool need[2] = {false, false};
-    for (Method m : {p.render.method, p.splitMethod}) {
-        if (m == p.splitMethod && !p.splitView && m != p.render.method) continue;
-        if (!methodUsesConeMap(m)) continue;
-        need[methodNeedsRelaxedCones(m) ? 0 : 1] = true;
-    }
-    for (int k = 0; k < 2; ++k) {
-        const ConeKind kind = k == 0 ? ConeKind::Relaxed : ConeKind::Conservative;
-        if (!need[k] || viewport_->hasConeMap(kind) || coneJob_[k]) continue;
-        // An exported relaxed map serves a conservative request only if it is conservative.
-        ConeMapOptions o;
-        o.kind = kind;
-        o.tiling = shownFor_.render.tiling;
-        const std::shared_ptr<const render::SceneTextures> base = shown_;
-        coneJob_[k] = jobs_->start<Image>(
-            tr("Cone map (%1)").arg(coneKindName(kind)),
-            [base, o](Progress& progress) {
-                ConeCache cache;
-                return coneMapFor(base->depth, o, &cache, &progress);
-            },
-            [this, base, o, k](Image cone) {
-                coneJob_[k] = 0;
-                if (base != shown_) return;  // the model changed meanwhile
-                if (o.kind == ConeKind::Relaxed || !viewport_->hasConeMap(ConeKind::Relaxed)) modelPanel_->setConeThumb(coneThumb(cone));
-                viewport_->setConeMap(std::move(cone), o.kind);
-                const std::string key = ConeCache().key(base->depth, o);
-                doc_->setDerived([&](Project& q) {
-                    (o.kind == ConeKind::Relaxed ? q.relaxedConeKey : q.conservativeConeKey) = key;
-                });
-            },
-            [this, k](const QString& message) {
-                coneJob_[k] = 0;
-                showError(message);
-            });
-    }
-}
-
-void MainWindow::showModel(LoadedModel m, const Project& source) {
-    cancelConeJobs();
-    modelPanel_->setConeThumb(m.cone.empty() ? QImage() : coneThumb(m.cone));
-    // Moved, never copied: a model can be gigabytes.
-    shown_ = std::make_shared<const render::SceneTextures>(std::move(m.inputs.depth), std::move(m.inputs.normals),
-                                                           std::move(m.inputs.color), std::move(m.cone), m.coneKind);
-    shownFor_ = source;
-    viewport_->setScene(shown_);
-    modelPanel_->setLoaded(m.depthThumb, m.colorThumb, m.info);
-    sizeLabel_->setText(tr("%1 × %2").arg(shown_->depth.width).arg(shown_->depth.height));
-    modelReady_ = true;
-    ensureConeMaps();
-}
-
-void MainWindow::requestModel(const QString& text, const std::function<void(Project&)>& change) {
-    Project candidate = doc_->project();
-    if (pendingModel_) candidate.model = *pendingModel_;  // build on the load in flight
-    change(candidate);
-    if (pendingModel_ && candidate.model == *pendingModel_) return;  // that is being loaded already
-    if (pendingModel_) {  // superseded
-        jobs_->cancel(loadJob_);
-        loadJob_ = 0;
-        pendingModel_.reset();
-    }
-    if (candidate.model == doc_->project().model) {  // back to what the document has
-        modelPanel_->refresh();
-        return;
-    }
-    if (loadJob_) jobs_->cancel(loadJob_);
-    if (normalsJob_) jobs_->cancel(normalsJob_);
-    pendingModel_ = candidate.model;
-    loadJob_ = jobs_->start<LoadedModel>(
-        tr("Load model"), [candidate](Progress& p) { return loadModelFor(candidate, p); },
-        [this, candidate, text](LoadedModel m) {
-            loadJob_ = 0;
-            pendingModel_.reset();
-            showModel(std::move(m), candidate);
-            const ModelInputs inputs = candidate.model;
-            doc_->edit(text, [inputs](Project& p) { p.model = inputs; });  // already loaded: no reload
-        },
-        [this](const QString& message) {
-            loadJob_ = 0;
-            pendingModel_.reset();
-            modelPanel_->refresh();
-            showError(message);
-        });
-}
-
-void MainWindow::loadModel() {
-    const Project project = doc_->project();
-    if (shown_ && project.model == shownFor_.model) {
-        if (project.render.depthScale == shownFor_.render.depthScale && project.render.tiling == shownFor_.render.tiling) return;
-        if (!project.model.normalsPath.empty() || !project.model.reliefPath.empty()) {
-            shownFor_ = project;  // supplied normals do not depend on the depth scale
-            return;
-        }
-        // Same images, new depth scale or tiling: only the normal map changes. A model request
-        // in flight recomputes them itself when it lands (its commit comes back here).
-        if (pendingModel_) return;
-        if (normalsJob_) jobs_->cancel(normalsJob_);
-        using Scene = std::shared_ptr<const render::SceneTextures>;
-        const Scene base = shown_;
-        normalsJob_ = jobs_->start<Scene>(
-            tr("Compute normals"),
-            [base, project](Progress& p) -> Scene {
-                Image normals = computeNormals(base->depth, project.render.depthScale, project.render.tiling, &p);
-                return std::make_shared<const render::SceneTextures>(base->depth, std::move(normals), base->color);  // copies on the pool
-            },
-            [this, project](Scene updated) {
-                normalsJob_ = 0;
-                cancelConeJobs();  // tiling changes the cones too
-                shown_ = updated;
-                shownFor_ = project;
-                viewport_->setScene(std::move(updated));
-                modelPanel_->setConeThumb(QImage());
-                ensureConeMaps();
-            },
-            [this](const QString& message) {
-                normalsJob_ = 0;
-                showError(message);
-            });
-        return;
-    }
-    if (loadJob_) jobs_->cancel(loadJob_);
-    if (normalsJob_) jobs_->cancel(normalsJob_);
-    pendingModel_.reset();
-    modelReady_ = false;
-    loadJob_ = jobs_->start<LoadedModel>(
-        tr("Load model"), [project](Progress& p) { return loadModelFor(project, p); },
-        [this, project](LoadedModel m) {
-            loadJob_ = 0;
-            showModel(std::move(m), project);
-        },
-        [this](const QString& message) {
-            loadJob_ = 0;
-            modelReady_ = shown_ != nullptr;  // the previous model stays on screen
-            showError(message);
-        });
-}
-
 void MainWindow::showError(const QString& message) {
     statusBar()->showMessage(message, 15000);
     if (!property("quietErrors").toBool()) QMessageBox::warning(this, tr("Relievo"), message);
@@ -527,7 +204,7 @@ void MainWindow::updateTitle() {
     fileLabel_->setText(path.isEmpty() ? tr("Unsaved project") : path);
 }
 
-void MainWindow::newProject() { doc_->reset(demoProject(), QString()); }
+void MainWindow::newProject() { doc_->reset(Project{}, QString()); }
 
 bool MainWindow::maybeSave() {
     if (!doc_->isModified()) return true;
@@ -588,10 +265,10 @@ bool MainWindow::saveAs() {
 
 bool MainWindow::saveProjectAs(const QString& path) {
     const QString abs = QFileInfo(path).absoluteFilePath();
-    const std::string text = projectToJson(doc_->project(), abs.toStdString());
-    QSaveFile file(abs);  // atomic: the old file stays until the new one is complete
-    if (!file.open(QIODevice::WriteOnly) || file.write(text.data(), qint64(text.size())) != qint64(text.size()) || !file.commit()) {
-        showError(tr("'%1': could not save (%2)").arg(abs, file.errorString()));
+    try {
+        saveProjectFile(doc_->project(), abs.toStdString());  // atomic: the old file stays until the new one is complete
+    } catch (const std::exception& e) {
+        showError(QString::fromStdString(e.what()));
         return false;
     }
     doc_->markSaved(abs);
@@ -657,7 +334,7 @@ void MainWindow::grabWhenReadyAndQuit(const QString& path) {
     started->start();
     connect(poll, &QTimer::timeout, this, [this, path, poll, started] {
         const bool timedOut = started->elapsed() > 120000;
-        if (!timedOut && (!modelReady_ || jobs_->busy())) return;
+        if (!timedOut && (!modelReady() || jobs_->busy())) return;
         poll->stop();
         delete started;
         if (timedOut) {
@@ -671,8 +348,16 @@ void MainWindow::grabWhenReadyAndQuit(const QString& path) {
         QCoreApplication::sendPostedEvents();
         viewport_->grabRefined();  // a refined frame first, then the whole window
         const QImage shot = grab().toImage();
-        QSaveFile out(path);
-        if (shot.isNull() || !out.open(QIODevice::WriteOnly) || !shot.save(&out, "PNG") || !out.commit()) {
+        QByteArray png;
+        QBuffer buffer(&png);
+        bool written = !shot.isNull() && buffer.open(QIODevice::WriteOnly) && shot.save(&buffer, "PNG");
+        try {
+            if (written) writeFileAtomically(path.toStdString(), std::string(png.constData(), std::size_t(png.size())));
+        } catch (const std::exception& e) {
+            fprintf(stderr, "relievo: --grab: %s\n", e.what());
+            written = false;
+        }
+        if (!written) {
             fprintf(stderr, "relievo: --grab: could not write '%s'\n", qPrintable(path));
             QCoreApplication::exit(1);
             return;

@@ -2,7 +2,9 @@
 
 #include "core/lighting/LightSet.hpp"
 #include "render/Camera.hpp"
+#include "render/SceneUpload.hpp"
 #include "ui/Document.hpp"
+#include "ui/Scheduler.hpp"
 
 #include <QElapsedTimer>
 #include <glm/trigonometric.hpp>
@@ -72,7 +74,8 @@ protected:
 
 }  // namespace
 
-Viewport::Viewport(Document* document, QWidget* parent) : QOpenGLWidget(parent), doc_(document) {
+Viewport::Viewport(Document* document, Scheduler* scheduler, QWidget* parent)
+    : QOpenGLWidget(parent), doc_(document), scheduler_(scheduler) {
     setFocusPolicy(Qt::StrongFocus);
     setMinimumSize(320, 240);
     auto* overlay = new Overlay(this);
@@ -83,7 +86,15 @@ Viewport::Viewport(Document* document, QWidget* parent) : QOpenGLWidget(parent),
         interacting_ = false;
         update();
     });
+    // Every change repaints (the view is in every change set); nothing else happens here.
     connect(doc_, &Document::changed, this, qOverload<>(&QWidget::update));
+    for (auto signal : {&Scheduler::sceneChanged, &Scheduler::conesChanged, &Scheduler::environmentChanged})
+        connect(scheduler_, signal, this, &Viewport::sync);
+    // The cone maps shown depend on the tiling of the document too (Scheduler::cone).
+    connect(doc_, &Document::changed, this, [this](const ChangeSet& c) {
+        if (c.has(Param::Tiling)) sync();
+    });
+    sync();
 }
 
 Viewport::~Viewport() {
@@ -94,32 +105,23 @@ Viewport::~Viewport() {
     }
 }
 
-void Viewport::setEnvironment(std::shared_ptr<const LightSet> lights, const SH9& sh, std::shared_ptr<const Image> probe) {
-    environment_ = std::move(lights);
-    probeImage_ = std::move(probe);
-    sh_ = sh;
-    environmentPending_ = true;
-    update();
-}
-
-void Viewport::setConeMap(Image cone, ConeKind kind) {
-    const int k = kind == ConeKind::Relaxed ? 0 : 1;
-    const bool empty = cone.empty();
-    pendingCones_[k] = empty ? nullptr : std::make_unique<Image>(std::move(cone));
-    clearCones_[k] = empty;
-    hasCones_[k] = !empty;
-    update();
-}
-
-void Viewport::setScene(std::shared_ptr<const render::SceneTextures> scene) {
-    for (int k = 0; k < 2; ++k) {
-        pendingCones_[k].reset();
-        clearCones_[k] = false;
-        hasCones_[k] = false;
+void Viewport::sync() {
+    if (const auto scene = scheduler_->scene(); scene && scene->textures != scene_) {
+        scene_ = scene->textures;
+        pendingScene_ = scene_;
+        sceneAspect_ = scene_->depth.aspect();
     }
-    if (!scene->cone.empty()) hasCones_[scene->coneKind == ConeKind::Relaxed ? 0 : 1] = true;
-    sceneAspect_ = scene->depth.aspect();
-    pendingScene_ = std::move(scene);
+    for (int k = 0; k < 2; ++k) {
+        auto cone = scheduler_->cone(k == 0 ? ConeKind::Relaxed : ConeKind::Conservative);
+        if (cone != cones_[k]) {
+            cones_[k] = std::move(cone);
+            conesPending_[k] = true;
+        }
+    }
+    if (auto env = scheduler_->environment(); env != environment_) {
+        environment_ = std::move(env);
+        environmentPending_ = true;
+    }
     update();
 }
 
@@ -149,22 +151,20 @@ void Viewport::paintGL() {
     if (!glOk_) return;
     try {
         if (pendingScene_) {
-            renderer_->setScene(*pendingScene_);
+            renderer_->setScene(*pendingScene_);  // clears the renderer's cone maps
             pendingScene_.reset();
             hasScene_ = true;
+            conesPending_[0] = conesPending_[1] = true;
         }
         if (environmentPending_) {
-            renderer_->setLightSet(environment_ ? *environment_ : LightSet{});
-            renderer_->setSH9(sh_);
-            renderer_->setEnvironmentImage(probeImage_ ? *probeImage_ : Image{});
+            render::uploadEnvironment(*renderer_, environment_ ? &environment_->environment : nullptr);
             environmentPending_ = false;
         }
         for (int k = 0; k < 2; ++k) {
+            if (!conesPending_[k]) continue;
             const ConeKind kind = k == 0 ? ConeKind::Relaxed : ConeKind::Conservative;
-            if (pendingCones_[k]) renderer_->setConeMap(*pendingCones_[k], kind);
-            else if (clearCones_[k]) renderer_->setConeMap({}, kind);
-            pendingCones_[k].reset();
-            clearCones_[k] = false;
+            renderer_->setConeMap(cones_[k] ? cones_[k]->product.cone : Image{}, kind);
+            conesPending_[k] = false;
         }
         const qreal dpr = devicePixelRatioF();
         // Rounded as QOpenGLWidget sizes its framebuffer (QSize * qreal), or a fractional scale
@@ -240,12 +240,13 @@ void Viewport::drawLightIndicator(const RenderSettings& s) {
 void Viewport::drawLightMarkers(const RenderSettings& s, bool show) {
     auto* overlay = findChild<Overlay*>("viewportOverlay");
     overlay->markers.clear();
-    if (!show || !environment_) return;
+    if (!show || !environment_ || !environment_->environment.lights) return;
+    const LightSet& lights = *environment_->environment.lights;
     const auto cam = render::cameraMatrices(s.camera, double(width()) / std::max(1, height()));
     double peak = 0;
-    for (const auto& l : environment_->lights) peak = std::max(peak, l.power.x + l.power.y + l.power.z);
+    for (const auto& l : lights.lights) peak = std::max(peak, l.power.x + l.power.y + l.power.z);
     const ProbePlacement placement = s.probeOnFloor ? ProbePlacement::Floor : ProbePlacement::Wall;
-    for (const auto& l : environment_->lights) {
+    for (const auto& l : lights.lights) {
         // On a sphere of radius 0.8 around the model; lights below the plane are not drawn.
         const glm::dvec3 w = probeToWorld(l.direction, placement, s.probeRotation);
         if (w.z <= 0.0) continue;
@@ -333,7 +334,7 @@ void Viewport::wheelEvent(QWheelEvent* e) {
     interacted();
     doc_->setViewWithoutUndo(cam, light);
     // Consecutive wheel notches are one undo step.
-    doc_->commitView(lightMode_ ? tr("Move light") : tr("Zoom"), lightMode_ ? 1001 : 1000);
+    doc_->commitView(lightMode_ ? tr("Move light") : tr("Zoom"), lightMode_ ? UndoId::LightWheel : UndoId::Zoom);
 }
 
 void Viewport::keyPressEvent(QKeyEvent* e) {

@@ -19,21 +19,18 @@
 namespace relievo::ui {
 
 class Document;
+class Scheduler;
+struct ConeResult;
+struct EnvironmentProduct;
 
 class Viewport : public QOpenGLWidget {
     Q_OBJECT
 public:
-    explicit Viewport(Document* document, QWidget* parent = nullptr);
+    // Shows what `scheduler` holds (scene, cone maps, environment) with the document's settings.
+    Viewport(Document* document, Scheduler* scheduler, QWidget* parent = nullptr);
     ~Viewport() override;
 
-    // New textures for the model (lands from a background job). Clears the cone maps.
-    // Shared, not copied: the textures are uploaded on the next paint and the reference dropped.
-    void setScene(std::shared_ptr<const render::SceneTextures> scene);
-    // A cone map of one kind (lands from a background job); empty removes it.
-    void setConeMap(Image cone, ConeKind kind);
-    bool hasConeMap(ConeKind kind) const { return hasCones_[kind == ConeKind::Relaxed ? 0 : 1]; }
-    // Environment lights (probe frame) and SH9 for the light-set and SH9 modes; lands from a job.
-    void setEnvironment(std::shared_ptr<const LightSet> lights, const SH9& sh, std::shared_ptr<const Image> probe = nullptr);
+    bool hasConeMap(ConeKind kind) const { return cones_[kind == ConeKind::Relaxed ? 0 : 1] != nullptr; }
     bool hasEnvironment() const { return environment_ != nullptr; }
     // True when a cone method is shown with interval mapping while its cone map is computed.
     bool showingSubstitute() const { return substituting_; }
@@ -64,20 +61,21 @@ protected:
     void keyPressEvent(QKeyEvent* e) override;
 
 private:
+    // Takes the scheduler's products that differ from the ones shown; uploads on the next paint.
+    // Shared, never copied: a model can be gigabytes.
+    void sync();
     void interacted();
     void drawLightIndicator(const RenderSettings& s);
     void drawLightMarkers(const RenderSettings& s, bool show);
     Document* doc_;
+    Scheduler* scheduler_;
     std::unique_ptr<render::Renderer> renderer_;
-    std::shared_ptr<const render::SceneTextures> pendingScene_;
-    std::unique_ptr<Image> pendingCones_[2];
-    bool clearCones_[2] = {false, false};
-    bool hasCones_[2] = {false, false};
+    std::shared_ptr<const render::SceneTextures> scene_, pendingScene_;
+    std::shared_ptr<const ConeResult> cones_[2];  // by the map's kind
+    bool conesPending_[2] = {false, false};
     bool substituting_ = false;
-    std::shared_ptr<const LightSet> environment_;
-    std::shared_ptr<const Image> probeImage_;
+    std::shared_ptr<const EnvironmentProduct> environment_;
     bool environmentPending_ = false;
-    SH9 sh_;
     bool hasScene_ = false;
     bool glOk_ = false;
     bool lightMode_ = false;

@@ -1,6 +1,7 @@
 #include "core/image/Albedo.hpp"
 
 #include "core/Error.hpp"
+#include "core/image/ColorMap.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -40,6 +41,22 @@ AlbedoResult albedoFromFlash(const Image& f, const Image& d, const Image& c, con
             }
             if (undefined) ++r.undefinedPixels;
         }
+    return r;
+}
+
+void saveAlbedo(const std::string& path, const Image& albedo) {
+    writeColorImage(path, albedo, fileExtension(path) == ".exr" ? PixelFormat::Float : PixelFormat::UInt16);
+}
+
+AlbedoResult computeAlbedoFiles(const std::string& flashPath, const std::string& noFlashPath,
+                                const std::string& calibrationPath, const std::string& outputPath,
+                                const ImageLimits& limits) {
+    checkOutputPath(outputPath);
+    const Image f = readColorImage(flashPath, nullptr, limits);
+    const Image d = readColorImage(noFlashPath, nullptr, limits);
+    const Image c = readColorImage(calibrationPath, nullptr, limits);
+    AlbedoResult r = albedoFromFlash(f, d, c, flashPath, noFlashPath, calibrationPath);
+    saveAlbedo(outputPath, r.albedo);
     return r;
 }
 

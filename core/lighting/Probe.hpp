@@ -32,7 +32,9 @@ double pixelSolidAngle(int y, int width, int height);
 // A procedural clear sky with a sun (Preetham et al. 1999 luminance distribution with a fixed
 // blue tint, plus a sun disc of the given angular radius), in linear radiance; the ground below
 // the horizon is a dim grey. Sun azimuth in degrees measured like the probe's φ (0 = the centre
-// column, −x), elevation above the horizon.
+// column, −x), elevation above the horizon. The disc is drawn by its covered fraction of each
+// pixel, so its power Σ radiance × solid angle is sunRadiance × 2π(1 − cos r) wherever it lies
+// (less what the ground hides).
 struct SkyParameters {
     double sunAzimuth = 40.0;
     double sunElevation = 35.0;

@@ -45,7 +45,7 @@ struct Project {
     Method splitMethod = Method::Interval;
     // Cache entries of the computed cone maps (ConeCache keys), so reopening finds them at once.
     std::string relaxedConeKey, conservativeConeKey;
-    bool operator==(const Project& o) const;
+    bool operator==(const Project&) const = default;
 };
 
 // One input file the project names that is not where the project says.

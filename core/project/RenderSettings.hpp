@@ -1,6 +1,7 @@
 #pragma once
 // Everything one frame depends on besides the textures: method, steps, camera, light, display.
-// Plain data, shared by the renderer, the project files and the CLI.
+// Plain data, shared by the renderer, the project files and the CLI. Ranges, JSON keys and
+// what a change invalidates are in core/project/Parameters.hpp.
 #include "core/relief/Method.hpp"
 
 #include <glm/vec3.hpp>
@@ -14,6 +15,7 @@ struct OrbitCamera {
     double distance = 1.6;    // plane widths
     double fovY = 45.0;       // vertical field of view, degrees
     double panX = 0.0, panY = 0.0;  // target offset on the plane (plane units)
+    bool operator==(const OrbitCamera&) const = default;
 };
 
 struct Light {
@@ -22,12 +24,14 @@ struct Light {
     bool isPoint = false;     // point light at `distance` from the centre (no falloff)
     double distance = 2.0;
     glm::vec3 color{1.0f};
+    bool operator==(const Light&) const = default;
 };
 
 struct Material {
     float ambient = 0.1f;
     float specular = 0.3f;
     float shininess = 32.0f;
+    bool operator==(const Material&) const = default;
 };
 
 enum class ToneMap { Clamp, Reinhard, Aces };
@@ -58,6 +62,9 @@ struct RenderSettings {
     double probeRotation = 0.0;     // degrees about the probe's z, counter-clockwise from above
     bool environmentBackground = false;  // draw the probe where no relief is
     glm::vec3 background{0.05f, 0.055f, 0.06f};  // linear, shown where no relief is
+    // Defaulted, so a field added later takes part in every comparison (Document::edit drops
+    // edits that compare equal).
+    bool operator==(const RenderSettings&) const = default;
 };
 
 }  // namespace relievo

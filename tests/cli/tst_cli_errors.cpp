@@ -338,6 +338,8 @@ private slots:
         addRow("size not numbers", renderArgs({"--depth", depth}, "axb"), {"--size", "'axb'"});
         addRow("linear negative", renderArgs({"--depth", depth, "--linear", "-1"}), {"--linear", "range"});
         addRow("binary negative", renderArgs({"--depth", depth, "--binary", "-3"}), {"--binary", "range"});
+        addRow("binary over the limit", renderArgs({"--depth", depth, "--binary", "31"}), {"--binary", "range"});
+        addRow("sh9 without a source", renderArgs({"--depth", depth, "--sh9"}), {"--sh9", "--probe, --sky or --light-set"});
         addRow("output folder missing", renderArgs({"--depth", depth}, "64x64", "@DIR@/missing/dir/out.png"),
                {"@DIR@/missing/dir/out.png", "does not exist"}, "@DIR@/missing/dir/out.png");
     }

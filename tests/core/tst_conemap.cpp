@@ -10,11 +10,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <thread>
 
 using namespace relievo;
 
@@ -48,11 +48,27 @@ double maxDifference(const Image& a, const Image& b) {
     return m;
 }
 
-class FlagProgress : public Progress {
+// Asks to cancel from its `cancelAt`-th poll of cancelled() on, and counts what happens after.
+class CountingProgress : public Progress {
 public:
-    void report(double) override {}
-    bool cancelled() const override { return flag.load(); }
-    std::atomic<bool> flag{false};
+    explicit CountingProgress(long cancelAt = std::numeric_limits<long>::max()) : cancelAt_(cancelAt) {}
+    void report(double) override {
+        ++reports;
+        if (requested_) ++reportsAfterCancel;
+    }
+    bool cancelled() const override {
+        const long n = ++polls;
+        if (n < cancelAt_ && !requested_) return false;
+        requested_ = true;
+        ++pollsAfterCancel;  // this poll and every later one see the request
+        return true;
+    }
+    mutable std::atomic<long> polls{0}, pollsAfterCancel{0};
+    std::atomic<long> reports{0}, reportsAfterCancel{0};
+
+private:
+    long cancelAt_;
+    mutable std::atomic<bool> requested_{false};
 };
 
 }  // namespace
@@ -180,34 +196,45 @@ private slots:
         QVERIFY(inside > rays / 5);
     }
 
-    void cancelStopsQuicklyAndLeavesNoCacheEntry() {
-        QTemporaryDir dir;
-        ConeCache cache(dir.path().toStdString());
-        const Image depth = randomMap(1536, 1536, 5);
+    // Cancelling is measured in work, not milliseconds: a full run polls cancelled() at least
+    // once per 64 texels of cone search (so a cancel is seen within that much work per thread),
+    // and a cancel requested at any poll stops the job within one more poll per worker, with no
+    // progress reported after it and no cache entry left behind.
+    void cancelStopsWithinBoundedWorkAndLeavesNoCacheEntry() {
+        const int w = 300, h = 170, threads = 2;
+        const Image depth = randomMap(w, h, 5);
         ConeMapOptions o;
-        FlagProgress progress;
-        std::atomic<bool> returned{false};
-        bool threwCancelled = false;
-        std::chrono::steady_clock::time_point stoppedAt;
-        std::thread worker([&] {
+        o.threads = threads;
+        CountingProgress full;
+        QTemporaryDir fullDir;
+        ConeCache fullCache(fullDir.path().toStdString());
+        coneMapFor(depth, o, &fullCache, &full);
+        const long polls = full.polls, searchPolls = long(h) * ((w + 63) / 64);
+        qInfo("a full %dx%d run polls %ld times and reports %ld times", w, h, polls, full.reports.load());
+        QVERIFY(polls >= searchPolls);
+        QVERIFY(full.reports >= h);  // a report per row
+        QCOMPARE(full.reportsAfterCancel.load(), 0L);
+        QVERIFY(!std::filesystem::is_empty(fullDir.path().toStdString()));
+
+        for (long at : {1L, 2L, polls / 10, polls / 3, polls / 2, polls - searchPolls / 2, polls - 2, polls}) {
+            QTemporaryDir dir;
+            ConeCache cache(dir.path().toStdString());
+            CountingProgress progress(at);
+            bool threwCancelled = false;
             try {
                 coneMapFor(depth, o, &cache, &progress);
             } catch (const Cancelled&) {
                 threwCancelled = true;
             }
-            stoppedAt = std::chrono::steady_clock::now();
-            returned = true;
-        });
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));
-        QVERIFY2(!returned, "the job must still be running when cancelled");
-        const auto askedAt = std::chrono::steady_clock::now();
-        progress.flag = true;
-        worker.join();
-        const double ms = std::chrono::duration<double, std::milli>(stoppedAt - askedAt).count();
-        qInfo("stopped %.1f ms after the request", ms);
-        QVERIFY(threwCancelled);
-        QVERIFY(ms < 100.0);
-        QVERIFY(std::filesystem::is_empty(dir.path().toStdString()));
+            qInfo("cancel at poll %ld of %ld: %ld more polls, %ld reports after it", at, polls,
+                  progress.pollsAfterCancel.load() - 1, progress.reportsAfterCancel.load());
+            QVERIFY2(threwCancelled, qPrintable(QString("cancel at poll %1").arg(at)));
+            QVERIFY(progress.pollsAfterCancel >= 1);
+            QVERIFY2(progress.pollsAfterCancel <= 2 * threads + 1,
+                     qPrintable(QString("cancel at poll %1: %2 polls saw it").arg(at).arg(progress.pollsAfterCancel.load())));
+            QCOMPARE(progress.reportsAfterCancel.load(), 0L);
+            QVERIFY(std::filesystem::is_empty(dir.path().toStdString()));
+        }
     }
 
     void cacheReusesAndRecomputesDamagedEntries() {

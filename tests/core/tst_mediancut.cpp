@@ -45,6 +45,73 @@ class TestMedianCut : public QObject {
     Q_OBJECT
 
 private slots:
+    // The demo sky's sun disc (0.27° radius, about 1.5 pixels of the 1024 x 512 sky) brings the
+    // same power wherever it lies: sunRadiance × 2π(1 − cos r), within 0.5%, over 200 positions.
+    // Counting pixels by their centres made it jump by ±10% as the sun moved by 0.2°.
+    void sunPowerIsTheDiscsWhereverItLies() {
+        const int h = demoSkyHeight, w = 2 * h;
+        const SkyParameters defaults;
+        const double radius = defaults.sunRadiusDegrees * M_PI / 180.0;
+        const double analytic = defaults.sunRadiance * 2.0 * M_PI * (1.0 - std::cos(radius));
+        std::mt19937 rng(2024);
+        std::uniform_real_distribution<double> azimuth(-180.0, 180.0), jitter(0.0, 1.0);
+        double lo = 1e300, hi = 0.0, worstAngle = 0.0;
+        for (int i = 0; i < 200; ++i) {
+            SkyParameters p;
+            p.sunAzimuth = azimuth(rng);
+            p.sunElevation = 1.0 + 88.0 * (i + jitter(rng)) / 200.0;
+            const Image with = makeSkyProbe(w, h, p);
+            p.sunRadiance = 0.0;
+            const Image without = makeSkyProbe(w, h, p);
+            const glm::dvec3 sun = probeDirection(w * (p.sunAzimuth / 360.0 + 0.5), h * (0.5 - p.sunElevation / 180.0), w, h);
+            // Power per channel, and where it comes from (its power-weighted mean direction).
+            glm::dvec3 power(0.0), centroid(0.0);
+            for (int y = 0; y < h; ++y) {
+                const double omega = pixelSolidAngle(y, w, h);
+                for (int x = 0; x < w; ++x) {
+                    if (with.at(x, y, 0) == without.at(x, y, 0) && with.at(x, y, 1) == without.at(x, y, 1) &&
+                        with.at(x, y, 2) == without.at(x, y, 2))
+                        continue;
+                    for (int c = 0; c < 3; ++c) power[c] += (double(with.at(x, y, c)) - without.at(x, y, c)) * omega;
+                    centroid += (double(with.at(x, y, 0)) - without.at(x, y, 0)) * omega * probeDirection(x + 0.5, y + 0.5, w, h);
+                }
+            }
+            for (int c = 0; c < 3; ++c)
+                QVERIFY2(std::fabs(power[c] / analytic - 1.0) <= 0.005,
+                         qPrintable(QString("sun at az %1 el %2: power %3, the disc's %4")
+                                        .arg(p.sunAzimuth).arg(p.sunElevation).arg(power[c]).arg(analytic)));
+            lo = std::min(lo, power.x), hi = std::max(hi, power.x);
+            const double angle = std::acos(std::clamp(glm::dot(glm::normalize(centroid), sun), -1.0, 1.0));
+            worstAngle = std::max(worstAngle, angle);
+            QVERIFY2(angle <= 0.5 * M_PI / h, qPrintable(QString("sun at az %1 el %2: its power lies %3 deg away")
+                                                             .arg(p.sunAzimuth).arg(p.sunElevation).arg(angle * 180 / M_PI)));
+        }
+        qInfo("sun power over 200 positions: %.5f .. %.5f (disc %.5f); centroid within %.4f deg", lo, hi, analytic,
+              worstAngle * 180.0 / M_PI);
+        QVERIFY(hi / lo - 1.0 <= 0.005);
+    }
+
+    // A sun partly below the horizon loses the hidden part, and a sun below it has no power.
+    void sunBelowTheHorizonIsHidden() {
+        const int h = 256, w = 512;
+        SkyParameters p;
+        const double radius = p.sunRadiusDegrees * M_PI / 180.0;
+        const double disc = p.sunRadiance * 2.0 * M_PI * (1.0 - std::cos(radius));
+        auto sunPower = [&](double elevation) {
+            SkyParameters q = p;
+            q.sunElevation = elevation;
+            const glm::dvec3 with = probeIntegral(makeSkyProbe(w, h, q));
+            q.sunRadiance = 0.0;
+            return with.x - probeIntegral(makeSkyProbe(w, h, q)).x;
+        };
+        QVERIFY(std::fabs(sunPower(-1.0)) <= 1e-6 * disc);
+        // Centre on the horizon: half the disc shows (the horizon is a pixel boundary).
+        QVERIFY2(std::fabs(sunPower(0.0) / disc - 0.5) <= 0.02, qPrintable(QString::number(sunPower(0.0) / disc)));
+        QVERIFY(std::fabs(sunPower(p.sunRadiusDegrees + 0.01) / disc - 1.0) <= 0.005);
+        // Straight overhead the disc holds the pole and spans every column of the first rows.
+        QVERIFY(std::fabs(sunPower(90.0) / disc - 1.0) <= 0.005);
+    }
+
     void energyEqualsTheIntegral() {
         const Image sky = makeSkyProbe(256, 128);
         const glm::dvec3 integral = probeIntegral(sky);

@@ -8,3 +8,12 @@ target_compile_definitions(tst_cli_render PRIVATE RELIEVO_CLI="$<TARGET_FILE:rel
 add_dependencies(tst_cli_render relievo-cli)
 relievo_add_test(tst_environment SOURCES tst_environment.cpp LIBS relievo_headless)
 set_target_properties(tst_environment PROPERTIES AUTOMOC ON)
+relievo_add_test(tst_nodata SOURCES tst_nodata.cpp LIBS relievo_headless)
+set_target_properties(tst_nodata PROPERTIES AUTOMOC ON)
+# The orbit camera's matrices: no GL, only the render library's Camera.
+relievo_add_test(tst_camera SOURCES tst_camera.cpp LIBS relievo_render)
+set_target_properties(tst_camera PROPERTIES AUTOMOC ON)
+relievo_add_test(tst_background SOURCES tst_background.cpp LIBS relievo_headless)
+set_target_properties(tst_background PROPERTIES AUTOMOC ON)
+relievo_add_test(tst_renderer SOURCES tst_renderer.cpp LIBS relievo_headless relievo_glad)
+set_target_properties(tst_renderer PROPERTIES AUTOMOC ON)

@@ -1,5 +1,7 @@
 // relievo-cli render end to end: the files it writes, read back by channel name.
 #include "core/image/ImageIO.hpp"
+#include "core/lighting/LightSet.hpp"
+#include "core/project/Project.hpp"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -24,6 +26,24 @@ class CliRender : public QObject {
     }
     QString path(const char* name) { return dir.filePath(name); }
 
+    // Saves `project` as `name` and renders it at 64x48 into `output`.
+    int renderProject(const Project& project, const char* name, const char* output, QString* err = nullptr) {
+        saveProjectFile(project, path(name).toStdString());
+        return run({"render", "--project", path(name), "--size", "64x48", "-o", path(output)}, err);
+    }
+    Image read(const char* name) { return readImage(path(name).toStdString()); }
+    // Values (over all channels) differing by more than `tolerance`.
+    static int differing(const Image& a, const Image& b, float tolerance) {
+        if (a.pixels.size() != b.pixels.size()) return -1;
+        int n = 0;
+        for (std::size_t i = 0; i < a.pixels.size(); ++i) n += std::fabs(a.pixels[i] - b.pixels[i]) > tolerance;
+        return n;
+    }
+    // The image corners see no relief at the default camera.
+    static std::vector<std::pair<int, int>> corners(const Image& i) {
+        return {{0, 0}, {i.width - 1, 0}, {0, i.height - 1}, {i.width - 1, i.height - 1}};
+    }
+
 private slots:
     void hitsChannelsOnKnownGeometry() {
         // A flat relief at depth 0.4 seen straight down: every hit is at t = 0.4 below its entry.
@@ -31,7 +51,7 @@ private slots:
         Image depth(64, 64, 1, float(d));
         writeImage(path("flat.exr").toStdString(), depth);
         QString err;
-        QCOMPARE(run({"render", "--depth", path("flat.exr"), "--camera", "0,90,1.6", "--size", "51x41", "--method",
+        QCOMPARE(run({"render", "--depth", path("flat.exr"), "--camera", "270,90,1.6", "--size", "51x41", "--method",
                       "relief", "-o", path("flat.exr.png"), "--hits", path("hits.exr")},
                      &err),
                  0);
@@ -192,6 +212,88 @@ private slots:
         // Rendering with the set and with SH9 works headless.
         QCOMPARE(run({"render", "--demo", "--light-set", path("l.json"), "--size", "64x48", "-o", path("lit.png")}), 0);
         QCOMPARE(run({"render", "--demo", "--probe", path("sky.exr"), "--sh9", "--size", "64x48", "-o", path("sh.png")}), 0);
+    }
+
+    // A project in SH9 mode whose only environment source is a saved light set: lit by the SH9
+    // of the light set, as in the studio (it used to fail with "--sh9: needs --probe or --sky").
+    void projectSh9OfLightSetAlone() {
+        LightSet set;
+        set.lights.push_back({glm::dvec3(0.0, 0.6, 0.8), glm::dvec3(3.0, 1.0, 0.25)});
+        set.lights.push_back({glm::dvec3(-0.8, 0.0, 0.6), glm::dvec3(0.2, 0.5, 2.0)});
+        saveLightSetJson(set, path("two.json").toStdString());
+        Project p;  // the demo wall
+        p.probe.lightSetPath = path("two.json").toStdString();
+        p.render.lighting = LightingMode::SH9;
+        QString err;
+        QCOMPARE(renderProject(p, "sh9.relievo", "sh9.png", &err), 0);
+        p.render.lighting = LightingMode::PointLight;
+        QCOMPARE(renderProject(p, "point.relievo", "point.png"), 0);
+        const Image sh = read("sh9.png"), point = read("point.png");
+        const int off = differing(sh, point, 4.0f / 255.0f);
+        QVERIFY2(off > int(sh.pixels.size() / 10), qPrintable(QString("only %1 values differ").arg(off)));
+        // The same from the command line; with no source at all --sh9 is still refused.
+        QCOMPARE(run({"render", "--demo", "--light-set", path("two.json"), "--sh9", "--size", "64x48", "-o", path("sh9b.png")}, &err), 0);
+        QCOMPARE(differing(read("sh9b.png"), sh, 1.0f / 255.0f), 0);
+        QCOMPARE(run({"render", "--demo", "--sh9", "--size", "64x48", "-o", path("sh9c.png")}, &err), 1);
+        QVERIFY2(err.contains("--sh9: needs --probe, --sky or --light-set"), qPrintable(err));
+        QVERIFY(!QFile::exists(path("sh9c.png")));
+    }
+
+    // A point-lit project with the demo sky and the probe background on draws the sky where no
+    // relief is, as the studio does (it used to draw the plain background).
+    void projectPointLightWithSkyBackground() {
+        Project p;
+        p.probe.demoSky = true;
+        p.render.lighting = LightingMode::PointLight;
+        p.render.environmentBackground = true;
+        QCOMPARE(renderProject(p, "point-sky.relievo", "point-sky.png"), 0);
+        p.render.environmentBackground = false;
+        QCOMPARE(renderProject(p, "point-plain.relievo", "point-plain.png"), 0);
+        p.render.environmentBackground = true;
+        p.render.lighting = LightingMode::LightSet;  // the background does not depend on the lighting
+        QCOMPARE(renderProject(p, "lights-sky.relievo", "lights-sky.png"), 0);
+        const Image sky = read("point-sky.png"), plain = read("point-plain.png"), reference = read("lights-sky.png");
+        for (auto [x, y] : corners(sky)) {
+            float change = 0.0f;
+            for (int c = 0; c < 3; ++c) {
+                change = std::max(change, std::fabs(sky.at(x, y, c) - plain.at(x, y, c)));
+                QVERIFY2(std::fabs(sky.at(x, y, c) - reference.at(x, y, c)) <= 1.0f / 255.0f, qPrintable(QString("(%1, %2)").arg(x).arg(y)));
+            }
+            QVERIFY2(change > 10.0f / 255.0f, qPrintable(QString("(%1, %2) shows the plain background").arg(x).arg(y)));
+        }
+        // With a uniform probe the sky's colour is known: radiance 0.25 shows as sRGB(0.25) = 137.
+        writeImage(path("grey-point.exr").toStdString(), Image(64, 32, 3, 0.25f));
+        p.probe.demoSky = false;
+        p.probe.probePath = path("grey-point.exr").toStdString();
+        p.render.lighting = LightingMode::PointLight;
+        QCOMPARE(renderProject(p, "point-grey.relievo", "point-grey.png"), 0);
+        const Image grey = read("point-grey.png");
+        for (auto [x, y] : corners(grey))
+            for (int c = 0; c < 3; ++c) QVERIFY(std::fabs(grey.at(x, y, c) - 137.0f / 255.0f) <= 2.0f / 255.0f);
+    }
+
+    // 128 lights asked of a 4x2 probe: the environment builder clamps the count to the probe's
+    // 8 pixels (with a warning), so the frame equals the one with 8 lights.
+    void projectLightCountClampedToProbePixels() {
+        Image tiny(4, 2, 3);
+        for (int y = 0; y < 2; ++y)
+            for (int x = 0; x < 4; ++x)
+                for (int c = 0; c < 3; ++c) tiny.at(x, y, c) = 0.2f + 0.3f * float(x) + (y == 0 ? 1.0f : 0.0f) + 0.1f * float(c);
+        writeImage(path("tiny.exr").toStdString(), tiny);
+        Project p;
+        p.probe.probePath = path("tiny.exr").toStdString();
+        p.probe.lightCount = 128;
+        p.render.lighting = LightingMode::LightSet;
+        QString err;
+        QCOMPARE(renderProject(p, "tiny128.relievo", "tiny128.png", &err), 0);
+        QVERIFY2(err.contains("8 lights instead of 128"), qPrintable(err));
+        p.probe.lightCount = 8;
+        QCOMPARE(renderProject(p, "tiny8.relievo", "tiny8.png", &err), 0);
+        QVERIFY2(!err.contains("warning"), qPrintable(err));
+        QCOMPARE(differing(read("tiny128.png"), read("tiny8.png"), 0.5f / 255.0f), 0);
+        p.probe.lightCount = 4;  // a control: fewer lights light it differently
+        QCOMPARE(renderProject(p, "tiny4.relievo", "tiny4.png"), 0);
+        QVERIFY(differing(read("tiny4.png"), read("tiny8.png"), 0.5f / 255.0f) > 0);
     }
 
     void demoAndNormalsCommands() {

@@ -3,5 +3,16 @@ relievo_add_test(tst_studio SOURCES tst_studio.cpp LIBS relievo_ui)
 set_target_properties(tst_studio PROPERTIES AUTOMOC ON)
 target_compile_definitions(tst_studio PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
 add_dependencies(tst_studio relievo-cli)
-# It measures how long the GUI thread is blocked: run it alone, not beside another suite.
+# Heavy (llvmpipe renders every frame on the CPU): run it alone, not beside another suite.
 set_tests_properties(tst_studio PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 600 RUN_SERIAL TRUE)
+# The pipeline without widgets or a display: Document, change sets, Scheduler.
+relievo_add_test(tst_scheduler SOURCES tst_scheduler.cpp LIBS relievo_ui)
+set_target_properties(tst_scheduler PROPERTIES AUTOMOC ON)
+# Its watchdog measures how long the GUI thread is blocked: run it alone, not beside another suite.
+set_tests_properties(tst_scheduler PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# Studio view == relievo-cli render --project, for every lighting and display mode.
+relievo_add_test(tst_parity SOURCES tst_parity.cpp LIBS relievo_ui)
+set_target_properties(tst_parity PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_parity PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
+add_dependencies(tst_parity relievo-cli)
+set_tests_properties(tst_parity PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 900)

@@ -73,6 +73,12 @@ class Studio : public QObject {
     QTemporaryDir tmp;
 
     QImage frame() { return w->viewport()->grabRefined(); }
+    // A folder of this test function's own, so no test reads what another wrote.
+    QString here(const QString& name) {
+        const QString dir = tmp.filePath(QString::fromLatin1(QTest::currentTestFunction()));
+        QDir().mkpath(dir);
+        return dir + "/" + name;
+    }
     template <class T> T* inDock(const char* dock) { return w->findChild<QDockWidget*>(dock)->widget()->findChild<T*>(); }
     QComboBox* comboInAlgorithm(int index) {
         return w->findChild<QDockWidget*>("algorithmDock")->widget()->findChildren<QComboBox*>().at(index);
@@ -109,6 +115,20 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(w.get()));
         waitIdle();
         QVERIFY2(!w->viewport()->glRenderer().isEmpty(), "the viewport has a GL 4.5 context");
+    }
+    // Every test function starts from the same state, whatever ran before it (or failed half-way):
+    // the demo project, default layout, camera mode, the window shown, nothing running.
+    void init() {
+        w->askForMovedFile = [](const QString&, const QString&) { return QString(); };
+        w->askSaveDiscardCancel = [](const QString&) { return int(QMessageBox::Discard); };
+        w->newProject();
+        w->resetLayout();
+        w->viewport()->setLightMode(false);
+        if (!w->isVisible()) {
+            w->show();
+            QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        }
+        waitIdle();
     }
     // After every test function, also one that failed half-way: no job it started may run on
     // into the next one, and no dialog hook may keep captures of its locals.
@@ -197,7 +217,7 @@ private slots:
     // Save, reopen: the same document; the headless render of the saved project is the
     // viewport's picture.
     void saveReopenAndRenderHeadless() {
-        const QString dir = tmp.filePath("proj");
+        const QString dir = here("proj");
         writeDemoFiles(dir + "/images");
         openFiles(dir + "/images");
         Document* doc = w->document();
@@ -230,7 +250,7 @@ private slots:
         waitIdle();
         QCOMPARE(differing(frame(), viewport), 0.0);
 
-        const QString out = tmp.filePath("headless.png");
+        const QString out = here("headless.png");
         QProcess cli;
         cli.start(RELIEVO_CLI, {"render", "--project", file, "--size",
                                 QString("%1x%2").arg(viewport.width()).arg(viewport.height()), "-o", out});
@@ -246,7 +266,12 @@ private slots:
     // The project stores paths relative to itself: moving the folder keeps it working; an image
     // that moved on its own is asked for.
     void movedProjectFolderAndMovedImage() {
-        const QString from = tmp.filePath("proj"), to = tmp.filePath("moved");
+        const QString from = here("proj"), to = here("moved");
+        writeDemoFiles(from + "/images");
+        openFiles(from + "/images");
+        QVERIFY(w->saveProjectAs(from + "/scene.relievo"));
+        w->newProject();
+        waitIdle();
         QVERIFY(QDir().rename(from, to));
         bool asked = false;
         w->askForMovedFile = [&](const QString&, const QString&) {
@@ -259,53 +284,47 @@ private slots:
                 QString::fromStdString(w->document()->project().model.depthPath).startsWith(to));
         waitIdle();
 
-        QVERIFY(QFile::rename(to + "/images/color.png", tmp.filePath("color-elsewhere.png")));
+        QVERIFY(QFile::rename(to + "/images/color.png", here("color-elsewhere.png")));
         QString askedFor;
         w->askForMovedFile = [&](const QString& role, const QString& missing) {
             askedFor = role + ":" + QFileInfo(missing).fileName();
-            return tmp.filePath("color-elsewhere.png");
+            return here("color-elsewhere.png");
         };
         QVERIFY(w->openProject(to + "/scene.relievo"));
         QCOMPARE(askedFor, QString("color:color.png"));
-        QCOMPARE(QString::fromStdString(w->document()->project().model.colorPath), QFileInfo(tmp.filePath("color-elsewhere.png")).absoluteFilePath());
+        QCOMPARE(QString::fromStdString(w->document()->project().model.colorPath), QFileInfo(here("color-elsewhere.png")).absoluteFilePath());
         QVERIFY2(w->document()->isModified(), "relocating an image is a change to save");
         waitIdle();
         w->askForMovedFile = [](const QString&, const QString&) { return QString(); };  // no dangling captures
         w->askSaveDiscardCancel = [](const QString&) { return int(QMessageBox::Discard); };
     }
 
-    // A large load: progress only grows, the GUI thread keeps answering (< 100 ms gaps), and
-    // cancelling leaves the previous model and document as they were.
+    // A large load: progress only grows, and cancelling leaves the previous model and document
+    // as they were. (That the GUI thread keeps answering is tst_scheduler's watchdog test.)
     void jobProgressCancelAndResponsiveness() {
-        waitIdle();
         const int n = 2048;
         Image big(n, n, 1);
         for (int y = 0; y < n; ++y)
             for (int x = 0; x < n; ++x) big.at(x, y) = float(0.5 + 0.5 * std::sin(x * 0.05) * std::cos(y * 0.07));
-        const QString bigPath = tmp.filePath("big.exr");
+        const QString bigPath = here("big.exr");
         writeImage(bigPath.toStdString(), big);
 
+        // The load's own reports (the normals job that follows reports from 0 again).
+        int loadId = 0;
         std::vector<double> progress;
         // The context object ends these connections whenever the test returns, even early.
         QObject scope;
-        connect(w->jobs(), &JobManager::jobProgress, &scope, [&](int, double f) { progress.push_back(f); });
-        QElapsedTimer clock;
-        qint64 last = 0, worstGap = 0;
-        QTimer heartbeat;
-        heartbeat.setInterval(5);
-        connect(&heartbeat, &QTimer::timeout, &scope, [&] {
-            const qint64 now = clock.elapsed();
-            worstGap = std::max(worstGap, now - last);
-            last = now;
+        connect(w->jobs(), &JobManager::jobStarted, &scope, [&](int id) {
+            if (!loadId) loadId = id;
+        });
+        connect(w->jobs(), &JobManager::jobProgress, &scope, [&](int id, double f) {
+            if (id == loadId) progress.push_back(f);
         });
         bool finished = false, succeeded = false;
         connect(w->jobs(), &JobManager::jobFinished, &scope, [&](int, const QString&, bool ok) {
             finished = true;
             succeeded = ok;
-            heartbeat.stop();  // measured while the job runs
         });
-        clock.start();
-        heartbeat.start();
         w->requestModel("open big", [&](Project& p) {
             p.model = ModelInputs{};
             p.model.demo = false;
@@ -313,10 +332,9 @@ private slots:
         });
         QTRY_VERIFY_WITH_TIMEOUT(finished, 60000);
         QVERIFY(succeeded);
-        qInfo("load of %dx%d: %zu progress reports, worst GUI gap %lld ms", n, n, progress.size(), worstGap);
-        QVERIFY(progress.size() >= 3);
+        qInfo("load of %dx%d: %zu progress reports", n, n, progress.size());
+        QVERIFY(progress.size() >= 2);
         for (std::size_t i = 1; i < progress.size(); ++i) QVERIFY(progress[i] >= progress[i - 1]);
-        QVERIFY(worstGap < 100);
         waitIdle();
         QCOMPARE(w->document()->project().model.depthPath, bigPath.toStdString());
 
@@ -325,6 +343,7 @@ private slots:
         const QImage shownBefore = frame();
         finished = false;
         progress.clear();
+        loadId = 0;  // the next job started is the request
         w->requestModel("invert big", [](Project& p) { p.model.invert = true; });
         QTRY_VERIFY_WITH_TIMEOUT(!progress.empty() || finished, 30000);
         const auto& jobs = w->jobs()->jobs();
@@ -365,7 +384,7 @@ private slots:
         QVERIFY(differing(cone, interval, 40) < 0.02);   // ...of the same surface
 
         // An exported cone map of the model's depth is used directly, without a job.
-        const QString dir = tmp.filePath("cone-files");
+        const QString dir = here("cone-files");
         writeDemoFiles(dir);
         openFiles(dir);
         const Image depth = loadDepthMap((dir + "/depth.png").toStdString()).depth;
@@ -424,7 +443,7 @@ private slots:
         QVERIFY(w->viewport()->hasEnvironment());
         const QImage skyLit = frame();
         QVERIFY(differing(skyLit, pointLit) > 0.2);
-        const QString file = tmp.filePath("sky.relievo");
+        const QString file = here("sky.relievo");
         QVERIFY(w->saveProjectAs(file));
         const Project saved = doc->project();
         QVERIFY(w->openProject(file));
@@ -432,7 +451,7 @@ private slots:
         waitIdle();
         const QImage reopened = frame();
         QCOMPARE(differing(reopened, skyLit), 0.0);
-        const QString out = tmp.filePath("sky-headless.png");
+        const QString out = here("sky-headless.png");
         QProcess cli;
         cli.start(RELIEVO_CLI, {"render", "--project", file, "--size", QString("%1x%2").arg(reopened.width()).arg(reopened.height()), "-o", out});
         QVERIFY(cli.waitForFinished(120000));
@@ -461,7 +480,7 @@ private slots:
     void damagedProjectFilesAreRefused() {
         QFETCH(QByteArray, content);
         QFETCH(QString, expected);
-        const QString path = tmp.filePath("damaged.relievo");
+        const QString path = here("damaged.relievo");
         {
             QFile f(path);
             QVERIFY(f.open(QIODevice::WriteOnly));

@@ -1,0 +1,273 @@
+// relievo-cli bench: frame times and hit accuracy per method on the demo wall, the cone methods'
+// comparison (--compare) and the light-count table (--lights). The scene comes from the same
+// builders as `render` and the studio (core/scene).
+#include "cli/Commands.hpp"
+#include "cli/Parsing.hpp"
+
+#include "core/Error.hpp"
+#include "core/Limits.hpp"
+#include "core/image/AtomicFile.hpp"
+#include "core/image/ImageIO.hpp"
+#include "core/project/Project.hpp"
+#include "core/relief/HeightField.hpp"
+#include "core/relief/HitAccuracy.hpp"
+#include "core/scene/Scene.hpp"
+#include "render/HeadlessContext.hpp"
+#include "render/Renderer.hpp"
+#include "render/SceneUpload.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace relievo::cli {
+
+namespace {
+
+struct BenchArgs {
+    std::string size = "800x800", json, lights;
+    int frames = 20;
+    bool compare = false;
+};
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+// Writes `doc` to `path` atomically.
+void writeJsonFile(const std::string& path, const nlohmann::json& doc) { writeFileAtomically(path, doc.dump(2) + "\n"); }
+
+// The benchmarks' scene: the demo wall (a default project) with both kinds of cone map, in a
+// headless context.
+struct BenchScene {
+    Project project;
+    scene::Model model;
+    HeightField field;
+    render::HeadlessContext context;
+    render::Renderer renderer;
+    std::unique_ptr<render::OffscreenTarget> target;
+    int width = 0, height = 0;
+
+    BenchScene(const std::string& size, const std::string& jsonPath) {
+        parseSize("--size", size, limits::maxImageSide, width, height);
+        if (!jsonPath.empty()) checkOutputPath(jsonPath);
+        model = scene::buildModel(scene::modelKey(project));
+        field = HeightField(model.depth, false);
+        ConeCache cache;
+        const scene::ModelKey key = scene::modelKey(project);
+        const Image relaxed = scene::buildConeMap(model, {key, ConeKind::Relaxed, false}, &cache).cone;
+        const Image conservative = scene::buildConeMap(model, {key, ConeKind::Conservative, false}, &cache).cone;
+        renderer.initialize(render::HeadlessContext::loader());
+        renderer.setScene({model.depth, scene::buildNormals(model, scene::normalsKey(project)), model.color, relaxed});
+        renderer.setConeMap(conservative, ConeKind::Conservative);
+        renderer.compileAll();
+        target = std::make_unique<render::OffscreenTarget>(renderer);
+        target->resize(width, height);
+    }
+    ~BenchScene() {
+        target.reset();
+        renderer.release();
+    }
+    BenchScene(const BenchScene&) = delete;
+    BenchScene& operator=(const BenchScene&) = delete;
+};
+
+int runBench(const std::string& size, int frames, const std::string& jsonPath) {
+    BenchScene scene(size, jsonPath);
+    const int width = scene.width, height = scene.height;
+    HeightField& field = scene.field;
+    render::Renderer& renderer = scene.renderer;
+    render::OffscreenTarget& target = *scene.target;
+    nlohmann::json results = nlohmann::json::array();
+    std::printf("Relievo bench: %dx%d, %d frames per method, one distant light, demo wall %dx%d\n", width, height,
+                frames, scene.model.depth.width, scene.model.depth.height);
+    std::printf("GL: %s | %s\n", renderer.glRendererName().c_str(), renderer.glVersion().c_str());
+    std::printf("%-20s %12s %12s %10s %14s %14s\n", "method", "gpu ms", "wall ms", "fps", "hits<=1 texel", "mean err tx");
+    for (Method m : allMethods) {
+        render::RenderSettings s;
+        s.method = m;
+        for (int i = 0; i < 2; ++i) renderer.render(s, target.framebuffer(), width, height);  // warm-up
+        std::vector<double> gpu, wall;
+        for (int i = 0; i < frames; ++i) {
+            auto t0 = std::chrono::steady_clock::now();
+            auto st = renderer.render(s, target.framebuffer(), width, height);  // waits for the timer result
+            auto t1 = std::chrono::steady_clock::now();
+            gpu.push_back(st.gpuMilliseconds);
+            wall.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        }
+        renderer.render(s, target.framebuffer(), width, height, true);
+        HitAccuracy acc = measureHits(renderer.readRays(), renderer.readHits(), field);
+        const double g = median(gpu), w = median(wall);
+        std::printf("%-20s %12.2f %12.2f %10.1f %13.1f%% %14.3f\n", std::string(methodName(m)).c_str(), g, w,
+                    1000.0 / w, 100.0 * acc.fractionWithinOneTexel, acc.meanErrorTexels);
+        results.push_back({{"method", methodName(m)},
+                           {"gpu_ms_median", g},
+                           {"wall_ms_median", w},
+                           {"fps", 1000.0 / w},
+                           {"hits_within_one_texel", acc.fractionWithinOneTexel},
+                           {"mean_error_texels", acc.meanErrorTexels}});
+    }
+    if (!jsonPath.empty()) {
+        nlohmann::json doc = {{"size", {width, height}},
+                              {"frames", frames},
+                              {"gl_renderer", renderer.glRendererName()},
+                              {"gl_version", renderer.glVersion()},
+                              {"methods", results}};
+        writeJsonFile(jsonPath, doc);
+        std::printf("wrote %s\n", jsonPath.c_str());
+    }
+    return 0;
+}
+
+// The cone methods' comparison: relief, interval and the cone methods at EL 15, 45 and 90, at the default
+// steps and at equal numbers of depth fetches (each method's main step count tuned so its mean
+// fetches per pixel match relief mapping's at the defaults).
+int runCompare(const std::string& size, int frames, const std::string& jsonPath) {
+    BenchScene scene(size, jsonPath);
+    const int width = scene.width, height = scene.height;
+    render::Renderer& renderer = scene.renderer;
+    render::OffscreenTarget& target = *scene.target;
+    const HeightField& field = scene.field;
+    struct Result {
+        double ms, within, meanError, fetches;
+    };
+    auto measure = [&](const render::RenderSettings& s, bool timed) {
+        Result r{0, 0, 0, 0};
+        if (timed) {
+            std::vector<double> gpu;
+            renderer.render(s, target.framebuffer(), width, height);
+            for (int i = 0; i < frames; ++i) gpu.push_back(renderer.render(s, target.framebuffer(), width, height).gpuMilliseconds);
+            r.ms = median(gpu);
+        }
+        renderer.render(s, target.framebuffer(), width, height, true);
+        const Image rays = renderer.readRays(), hits = renderer.readHits(), fetches = renderer.readFetches();
+        HitAccuracy acc = measureHits(rays, hits, field);
+        r.within = acc.fractionWithinOneTexel;
+        r.meanError = acc.meanErrorTexels;
+        double sum = 0;
+        for (const PixelHit& p : acc.pixels) sum += fetches.at(p.x, p.y);
+        r.fetches = acc.pixels.empty() ? 0 : sum / acc.pixels.size();
+        return r;
+    };
+    const Method methods[] = {Method::Relief, Method::Interval, Method::Cone, Method::ConeSecant, Method::ConeConservative};
+    nlohmann::json rows = nlohmann::json::array();
+    std::printf("Relievo comparison: %dx%d, %d frames, demo wall, shadows off (fetches of the view ray only)\n", width, height, frames);
+    std::printf("%-5s %-18s %-8s %16s %9s %8s %9s | %-10s %9s %8s %9s\n", "EL", "method", "", "steps", "ms", "<=1 tx", "fetches",
+                "eq. steps", "ms", "<=1 tx", "fetches");
+    for (double el : {15.0, 45.0, 90.0}) {
+        render::RenderSettings base;
+        base.shadows = false;
+        base.camera.elevation = el;
+        base.method = Method::Relief;
+        const double budget = measure(base, false).fetches;
+        for (Method m : methods) {
+            render::RenderSettings s = base;
+            s.method = m;
+            const Result def = measure(s, true);
+            // Tune the method's main step count to relief's fetch budget (fetches grow with it).
+            render::RenderSettings eq = s;
+            int* knob = m == Method::Interval ? &eq.steps.linear : (m == Method::Relief ? &eq.steps.linear : &eq.steps.cone);
+            if (m != Method::Relief) {
+                int lo = 1, hi = 128;
+                while (lo < hi) {
+                    const int mid = (lo + hi) / 2;
+                    *knob = mid;
+                    if (measure(eq, false).fetches < budget) lo = mid + 1;
+                    else hi = mid;
+                }
+                *knob = lo;
+                if (lo > 1) {
+                    *knob = lo - 1;
+                    const double below = measure(eq, false).fetches;
+                    *knob = lo;
+                    if (std::fabs(below - budget) < std::fabs(measure(eq, false).fetches - budget)) *knob = lo - 1;
+                }
+            }
+            const Result equal = m == Method::Relief ? def : measure(eq, true);
+            auto stepsText = [&](const StepCounts& st) {
+                if (methodUsesConeMap(m)) return "C" + std::to_string(st.cone);
+                return "N" + std::to_string(st.linear);
+            };
+            std::printf("%-5.0f %-18s %-8s %16s %9.2f %7.1f%% %9.1f | %-10s %9.2f %7.1f%% %9.1f\n", el,
+                        std::string(methodName(m)).c_str(), "default", stepsText(s.steps).c_str(), def.ms, 100 * def.within,
+                        def.fetches, stepsText(eq.steps).c_str(), equal.ms, 100 * equal.within, equal.fetches);
+            rows.push_back({{"elevation", el},
+                            {"method", methodName(m)},
+                            {"default", {{"gpu_ms", def.ms}, {"within_one_texel", def.within}, {"mean_error_texels", def.meanError}, {"fetches", def.fetches}}},
+                            {"equal_fetches", {{"steps", stepsText(eq.steps)}, {"gpu_ms", equal.ms}, {"within_one_texel", equal.within},
+                                               {"mean_error_texels", equal.meanError}, {"fetches", equal.fetches}}}});
+        }
+    }
+    if (!jsonPath.empty()) {
+        writeJsonFile(jsonPath, {{"size", {width, height}}, {"frames", frames}, {"gl_renderer", renderer.glRendererName()}, {"rows", rows}});
+    }
+    return 0;
+}
+
+// The seed's Table 1: frame time per number of median-cut lights (demo sky) for relief,
+// interval and relaxed cone stepping, each light with its relief self-shadow.
+int runLightsBench(const std::string& size, int frames, const std::string& jsonPath, const std::string& counts) {
+    std::vector<int> lightCounts;
+    for (double c : parseNumberList("--lights", counts, 1, 16, "a list of light counts"))
+        if (c < 1 || c > limits::maxMedianCutLights || c != std::floor(c))
+            throw Error("--lights: counts must be whole numbers from 1 to " + std::to_string(limits::maxMedianCutLights));
+        else lightCounts.push_back(int(c));
+    BenchScene scene(size, jsonPath);
+    Project lit = scene.project;  // the demo sky at its default sun, floor placement
+    lit.probe.demoSky = true;
+    lit.render.lighting = LightingMode::LightSet;
+    const Method methods[] = {Method::Relief, Method::Interval, Method::Cone};
+    std::printf("Relievo lights bench: %dx%d, demo wall, procedural sky, floor placement, shadows on\n", scene.width, scene.height);
+    std::printf("%8s %14s %14s %14s   (ms per frame, median)\n", "lights", "relief", "interval", "cone");
+    nlohmann::json rows = nlohmann::json::array();
+    for (int n : lightCounts) {
+        lit.probe.lightCount = n;
+        const scene::Environment env = scene::buildEnvironment(*scene::environmentKey(lit));
+        render::uploadEnvironment(scene.renderer, &env);
+        std::printf("%8d", n);
+        nlohmann::json row = {{"lights", n}};
+        for (Method m : methods) {
+            render::RenderSettings s = lit.render;
+            s.method = m;
+            scene.renderer.render(s, scene.target->framebuffer(), scene.width, scene.height);
+            std::vector<double> gpu;
+            const int runs = std::max(1, frames * 32 / n);
+            for (int i = 0; i < runs; ++i)
+                gpu.push_back(scene.renderer.render(s, scene.target->framebuffer(), scene.width, scene.height).gpuMilliseconds);
+            const double ms = median(gpu);
+            std::printf(" %14.1f", ms);
+            std::fflush(stdout);
+            row[std::string(methodName(m))] = ms;
+        }
+        std::printf("\n");
+        rows.push_back(row);
+    }
+    if (!jsonPath.empty()) writeJsonFile(jsonPath, {{"size", {scene.width, scene.height}}, {"rows", rows}});
+    return 0;
+}
+
+int runBenchCommand(const BenchArgs& a) {
+    if (!a.lights.empty()) return runLightsBench(a.size, a.frames, a.json, a.lights);
+    return a.compare ? runCompare(a.size, a.frames, a.json) : runBench(a.size, a.frames, a.json);
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app, Commands& commands) {
+    auto a = std::make_shared<BenchArgs>();
+    auto* bench = app.add_subcommand("bench", "Median frame time and hit accuracy per method (demo wall)");
+    bench->add_option("--size", a->size, "Viewport WxH")->capture_default_str();
+    bench->add_option("--frames", a->frames, "Timed frames per method")->check(CLI::Range(1, 100000))->capture_default_str();
+    bench->add_option("--json", a->json, "Also write the results as JSON");
+    bench->add_option("--lights", a->lights, "Light counts, e.g. 32,64,128,256,512,1024: the seed's Table 1 (sky probe)");
+    bench->add_flag("--compare", a->compare, "Relief, interval and cone methods at EL 15/45/90, default and equal fetches");
+    commands.push_back({bench, [a] { return runBenchCommand(*a); }});
+}
+
+}  // namespace relievo::cli

@@ -1,0 +1,315 @@
+#include "ui/Scheduler.hpp"
+
+#include "core/cones/ConeMapFile.hpp"
+#include "ui/Document.hpp"
+#include "ui/JobManager.hpp"
+#include "ui/Thumbnails.hpp"
+
+#include <QThreadPool>
+
+namespace relievo::ui {
+
+const char* jobKindName(JobKind kind) {
+    switch (kind) {
+    case JobKind::Model: return "model";
+    case JobKind::Normals: return "normals";
+    case JobKind::RelaxedCones: return "relaxed cones";
+    case JobKind::ConservativeCones: return "conservative cones";
+    case JobKind::Environment: return "environment";
+    case JobKind::ProbePreview: return "probe preview";
+    }
+    return "unknown";
+}
+
+namespace {
+
+int coneIndex(ConeKind k) { return k == ConeKind::Relaxed ? 0 : 1; }
+ConeKind coneKindAt(int i) { return i == 0 ? ConeKind::Relaxed : ConeKind::Conservative; }
+
+// Drops what may be the last reference to a large product on the pool: freeing gigabytes of
+// pixels is not the GUI thread's business either.
+template <class T> void retire(std::shared_ptr<const T> p) {
+    if (p && p.use_count() == 1) QThreadPool::globalInstance()->start([q = std::move(p)]() mutable { q.reset(); });
+}
+
+std::shared_ptr<const ModelProduct> makeModel(const scene::ModelKey& key, Progress& progress) {
+    auto m = std::make_shared<ModelProduct>();
+    m->key = key;
+    m->model = scene::buildModel(key, &progress);  // computes the depth hash too
+    m->depthThumb = depthThumbnail(m->model.depth);
+    m->colorThumb = colourThumbnail(m->model.color);
+    m->info = QString::fromStdString(m->model.info());
+    return m;
+}
+
+}  // namespace
+
+Scheduler::Scheduler(Document* document, JobManager* jobs, QObject* parent) : QObject(parent), doc_(document), jobs_(jobs) {
+    connect(doc_, &Document::changed, this, &Scheduler::onDocumentChanged);
+    update();
+}
+
+Scheduler::~Scheduler() {
+    cancelRequest();
+    cancel(model_);
+    cancel(normals_);
+    for (auto& c : cones_) cancel(c);
+    cancel(environment_);
+    cancel(preview_);
+}
+
+template <class K, class V> void Scheduler::cancel(Slot<K, V>& slot) {
+    if (slot.job && jobs_) jobs_->cancel(slot.job);
+    if (slot.job || slot.runningKey) ++slot.generation;  // whatever it still delivers is dropped
+    slot.job = 0;
+    slot.runningKey.reset();
+}
+
+template <class K, class V, class Work, class Land>
+void Scheduler::start(Slot<K, V>& slot, JobKind kind, const QString& name, const K& key, Work work, Land land) {
+    cancel(slot);  // the superseded job
+    const int generation = ++slot.generation;
+    slot.runningKey = key;
+    started_.push_back(kind);
+    using Ptr = std::shared_ptr<const V>;
+    // A callback may come after the scheduler is gone (the job manager outlived it): nothing to do.
+    auto current = [self = QPointer<Scheduler>(this), &slot, generation] {
+        if (!self || generation != slot.generation) return false;
+        slot.job = 0;
+        slot.runningKey.reset();
+        return true;
+    };
+    slot.job = jobs_->start<Ptr>(
+        name, std::function<Ptr(Progress&)>(std::move(work)),
+        [this, self = QPointer<Scheduler>(this), &slot, current, land](Ptr product) {
+            if (!current()) {  // superseded: never lands
+                if (self) ++dropped_;
+                return;
+            }
+            slot.failedKey.reset();
+            Ptr old = std::exchange(slot.held, std::move(product));
+            land();
+            retire(std::move(old));
+            update();  // products that waited for this one
+        },
+        [this, &slot, current, key, kind](const QString& message) {
+            if (!current()) return;
+            slot.failedKey = key;  // not retried until the key changes
+            if (kind == JobKind::Environment || kind == JobKind::ProbePreview) {
+                // Not the previous probe's lights nor its preview.
+                if (environment_.held) retire(std::exchange(environment_.held, nullptr)), emit environmentChanged();
+                if (preview_.held) retire(std::exchange(preview_.held, nullptr)), emit probePreviewChanged();
+            }
+            emit failed(message);
+            update();
+        },
+        [&slot, current, key] {
+            if (current()) slot.failedKey = key;  // stopped by the user: the previous product stays
+        });
+}
+
+void Scheduler::onDocumentChanged(const ChangeSet& changes) {
+    if (changes.products.without(Product::View).empty()) return;  // a camera drag: nothing to build
+    if (changes.touches(Product::Model) && requested_ && !(*requested_ == doc_->project().model)) cancelRequest();
+    update();
+}
+
+void Scheduler::update() {
+    const Project& p = doc_->project();
+
+    // Model.
+    const scene::ModelKey mk = scene::modelKey(p);
+    if (!model_.settled(mk) && model_.runningKey != mk)
+        start(model_, JobKind::Model, tr("Load model"), mk, [mk](Progress& pr) { return makeModel(mk, pr); },
+              [this] { emit modelChanged(); });
+    const std::shared_ptr<const ModelProduct> model = model_.held && model_.held->key == mk ? model_.held : nullptr;
+
+    // Normals (with the model, as the renderer's scene).
+    const scene::NormalsKey nk = scene::normalsKey(p);
+    if (!model) cancel(normals_);  // a job for another model's normals is of no use
+    else if (!normals_.settled(nk) && normals_.runningKey != nk)
+        start(normals_, JobKind::Normals, tr("Compute normals"), nk,
+              [model, nk](Progress& pr) {
+                  auto s = std::make_shared<SceneProduct>();
+                  s->key = nk;
+                  Image normals = scene::buildNormals(model->model, nk, &pr);
+                  // Copies on the pool: the model stays shared with the cone jobs.
+                  s->textures = std::make_shared<const render::SceneTextures>(model->model.depth, std::move(normals),
+                                                                              model->model.color);
+                  return std::shared_ptr<const SceneProduct>(std::move(s));
+              },
+              [this] { emit sceneChanged(); });
+
+    updateCones(p, model);
+
+    // Environment.
+    const std::optional<scene::EnvironmentKey> ek = scene::environmentKey(p);
+    if (!ek) {
+        cancel(environment_);
+        environment_.failedKey.reset();
+        if (environment_.held) retire(std::exchange(environment_.held, nullptr)), emit environmentChanged();
+    } else if (!environment_.settled(*ek) && environment_.runningKey != *ek) {
+        const QString name = ek->lightSetPath.empty() ? tr("Median cut (%n light(s))", "", ek->lightCount) : tr("Light set");
+        start(environment_, JobKind::Environment, name, *ek,
+              [key = *ek](Progress& pr) {
+                  auto e = std::make_shared<EnvironmentProduct>();
+                  e->key = key;
+                  e->environment = scene::buildEnvironment(key, &pr);
+                  QStringList lines;
+                  for (const std::string& w : e->environment.warnings) lines << QString::fromStdString(w);
+                  for (const std::string& n : e->environment.notes) lines << QString::fromStdString(n);
+                  e->info = lines.join('\n');
+                  return std::shared_ptr<const EnvironmentProduct>(std::move(e));
+              },
+              [this] { emit environmentChanged(); });
+    }
+
+    // Probe preview, from the environment of the current key.
+    const std::optional<scene::ProbePreviewKey> pk = scene::probePreviewKey(p);
+    const auto environment = environment_.held && ek && environment_.held->key == *ek ? environment_.held : nullptr;
+    if (!pk) {
+        cancel(preview_);
+        preview_.failedKey.reset();
+        if (preview_.held) retire(std::exchange(preview_.held, nullptr)), emit probePreviewChanged();
+    } else if (!environment) {
+        cancel(preview_);  // the previous preview stays until the new environment has one
+    } else if (!preview_.settled(*pk) && preview_.runningKey != *pk) {
+        start(preview_, JobKind::ProbePreview, tr("Probe preview"), *pk,
+              [environment, key = *pk](Progress&) {
+                  auto pr = std::make_shared<PreviewProduct>();
+                  pr->key = key;
+                  pr->image = displayImage(scene::buildProbePreview(environment->environment, key.exposure));
+                  return std::shared_ptr<const PreviewProduct>(std::move(pr));
+              },
+              [this] { emit probePreviewChanged(); });
+    }
+}
+
+void Scheduler::updateCones(const Project& p, const std::shared_ptr<const ModelProduct>& model) {
+    const std::vector<scene::ConeKey> wanted = scene::coneKeys(p);
+    for (int i = 0; i < 2; ++i) {
+        Slot<scene::ConeKey, ConeResult>& slot = cones_[i];
+        const scene::ConeKey* want = nullptr;
+        for (const scene::ConeKey& k : wanted)
+            if (k.kind == coneKindAt(i)) want = &k;
+        // Not needed, or its model is not here yet: a running job is of no use. A held map stays
+        // (switching back to its method finds it).
+        if (!want || !model) {
+            cancel(slot);
+            continue;
+        }
+        if (slot.settled(*want) || slot.runningKey == *want) continue;
+        const scene::ConeKey key = *want;
+        start(slot, i == 0 ? JobKind::RelaxedCones : JobKind::ConservativeCones,
+              tr("Cone map (%1)").arg(QString::fromUtf8(coneKindName(key.kind))), key,
+              [model, key](Progress& pr) {
+                  auto c = std::make_shared<ConeResult>();
+                  c->key = key;
+                  ConeCache cache;
+                  c->product = scene::buildConeMap(model->model, key, &cache, &pr);  // the cache key is hashed here
+                  c->thumb = coneThumbnail(c->product.cone);
+                  return std::shared_ptr<const ConeResult>(std::move(c));
+              },
+              [this, &slot] {
+                  const ConeResult& c = *slot.held;
+                  if (!c.product.cacheKey.empty())
+                      doc_->setDerived([&](Project& q) {
+                          (c.key.kind == ConeKind::Relaxed ? q.relaxedConeKey : q.conservativeConeKey) = c.product.cacheKey;
+                      });
+                  emit conesChanged();
+              });
+    }
+}
+
+std::shared_ptr<const ConeResult> Scheduler::cone(ConeKind kind) const {
+    const auto& shown = normals_.held;
+    if (!shown) return nullptr;
+    const bool tiling = doc_->project().render.tiling;
+    std::shared_ptr<const ConeResult> best;
+    for (const auto& slot : cones_) {
+        const auto& c = slot.held;
+        if (!c || c->product.kind != kind || !(c->key.model == shown->key.model) || c->key.tiling != tiling) continue;
+        if (!best || c->key.kind == kind) best = c;  // the map computed for this kind first
+    }
+    return best;
+}
+
+void Scheduler::cancelRequest() {
+    if (requestJob_ && jobs_) jobs_->cancel(requestJob_);
+    requestJob_ = 0;
+    ++requestGeneration_;
+    requested_.reset();
+}
+
+void Scheduler::requestModel(const QString& text, const std::function<void(Project&)>& change) {
+    Project candidate = doc_->project();
+    if (requested_) candidate.model = *requested_;  // build on the load in flight
+    change(candidate);
+    if (requested_ && candidate.model == *requested_) return;  // that is being loaded already
+    cancelRequest();                                            // superseded
+    if (candidate.model == doc_->project().model) {             // back to what the document has
+        emit requestEnded(false, false);
+        return;
+    }
+    const ModelInputs inputs = candidate.model;
+    auto commit = [this, text, inputs] { doc_->edit(text, [&](Project& p) { p.model = inputs; }); };
+    const scene::ModelKey key = scene::modelKey(candidate);
+    if (model_.held && model_.held->key == key) {  // already loaded (the document moved away from it)
+        commit();
+        emit requestEnded(true, false);
+        return;
+    }
+    requested_ = inputs;
+    const int generation = ++requestGeneration_;
+    started_.push_back(JobKind::Model);
+    auto current = [this, self = QPointer<Scheduler>(this), generation] {
+        if (!self || generation != requestGeneration_) return false;
+        requestJob_ = 0;
+        requested_.reset();
+        return true;
+    };
+    requestJob_ = jobs_->start<std::shared_ptr<const ModelProduct>>(
+        tr("Load model"), [key](Progress& pr) { return makeModel(key, pr); },
+        [this, self = QPointer<Scheduler>(this), current, commit](std::shared_ptr<const ModelProduct> m) {
+            if (!current()) {  // superseded: never lands
+                if (self) ++dropped_;
+                return;
+            }
+            // It becomes the held model; the document's edit then asks for exactly it.
+            cancel(model_);
+            model_.failedKey.reset();
+            retire(std::exchange(model_.held, std::move(m)));
+            emit modelChanged();
+            commit();
+            update();
+            emit requestEnded(true, false);
+        },
+        [this, current](const QString& message) {
+            if (!current()) return;
+            emit failed(message);
+            emit requestEnded(false, false);
+        },
+        [this, current] {
+            if (current()) emit requestEnded(false, true);
+        });
+}
+
+bool Scheduler::ready() const {
+    if (requestJob_ || model_.job || normals_.job || cones_[0].job || cones_[1].job || environment_.job || preview_.job)
+        return false;
+    const Project& p = doc_->project();
+    const scene::ModelKey mk = scene::modelKey(p);
+    if (!model_.settled(mk)) return false;
+    if (model_.held && model_.held->key == mk) {
+        if (!normals_.settled(scene::normalsKey(p))) return false;
+        for (const scene::ConeKey& k : scene::coneKeys(p))
+            if (!cones_[coneIndex(k.kind)].settled(k)) return false;
+    }
+    if (const auto ek = scene::environmentKey(p)) {
+        if (!environment_.settled(*ek)) return false;
+        if (environment_.held && environment_.held->key == *ek && !preview_.settled(*scene::probePreviewKey(p))) return false;
+    }
+    return true;
+}
+
+}  // namespace relievo::ui

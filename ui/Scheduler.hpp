@@ -1,0 +1,140 @@
+#pragma once
+// The studio's pipeline, without widgets: it watches the document, computes each derived
+// product's value key with core/scene, and runs the builder of every product whose key changed
+// on the pool (ui/JobManager). One generation per product: a job superseded by a newer key is
+// cancelled and, should it finish anyway, its result is dropped. Cache keys, hashes, thumbnails
+// and info texts are all made inside the jobs, so a result lands on the GUI thread as a pointer.
+//
+// Products depend on each other as core/scene says: normals and cone maps on the model, the
+// probe preview on the environment. A dependent job starts once the product it needs has landed
+// for the current key. The viewport and panels read what the scheduler holds; everything it
+// holds stays until a product of a newer key replaces it (the previous model stays on screen
+// while the next loads).
+#include "core/project/Parameters.hpp"
+#include "core/scene/Scene.hpp"
+#include "render/Renderer.hpp"
+
+#include <QImage>
+#include <QObject>
+#include <QPointer>
+#include <QString>
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace relievo::ui {
+
+class Document;
+class JobManager;
+
+// The model with what the Model panel shows of it.
+struct ModelProduct {
+    scene::ModelKey key;
+    scene::Model model;
+    QImage depthThumb, colorThumb;
+    QString info;
+};
+
+// Model and normals as the renderer takes them (copied into one SceneTextures on the pool).
+struct SceneProduct {
+    scene::NormalsKey key;
+    std::shared_ptr<const render::SceneTextures> textures;
+};
+
+struct ConeResult {
+    scene::ConeKey key;
+    scene::ConeProduct product;  // product.kind may differ from key.kind (an exported map)
+    QImage thumb;
+};
+
+struct EnvironmentProduct {
+    scene::EnvironmentKey key;
+    scene::Environment environment;
+    QString info;  // notes and warnings, one a line
+};
+
+struct PreviewProduct {
+    scene::ProbePreviewKey key;
+    QImage image;  // the probe with its median-cut regions, display-referred
+};
+
+// The kinds of job the scheduler starts (the test hook records them in order).
+enum class JobKind { Model, Normals, RelaxedCones, ConservativeCones, Environment, ProbePreview };
+const char* jobKindName(JobKind kind);
+
+class Scheduler : public QObject {
+    Q_OBJECT
+public:
+    Scheduler(Document* document, JobManager* jobs, QObject* parent = nullptr);
+    ~Scheduler() override;
+
+    // Loads the model `change` describes; the document takes it (one undo step named `text`)
+    // only once it has loaded. A later request builds on this one and supersedes it; a change
+    // of the document's model cancels it. Cancel or failure leave everything as it was.
+    void requestModel(const QString& text, const std::function<void(Project&)>& change);
+    bool requestPending() const { return requestJob_ != 0; }
+
+    std::shared_ptr<const ModelProduct> model() const { return model_.held; }
+    // What the viewport shows: the latest model with its normals.
+    std::shared_ptr<const SceneProduct> scene() const { return normals_.held; }
+    // The cone map of `kind` (the map's kind, not the method's) made for the shown scene.
+    std::shared_ptr<const ConeResult> cone(ConeKind kind) const;
+    std::shared_ptr<const EnvironmentProduct> environment() const { return environment_.held; }
+    std::shared_ptr<const PreviewProduct> probePreview() const { return preview_.held; }
+
+    // Every product the current project asks for has landed (or failed) and nothing runs.
+    bool ready() const;
+
+    // Test hook: the jobs started since the last clear, in order, and the results dropped
+    // because a newer generation superseded them.
+    const std::vector<JobKind>& startedJobs() const { return started_; }
+    void clearStartedJobs() { started_.clear(); }
+    int droppedResults() const { return dropped_; }
+
+signals:
+    void modelChanged();        // model()
+    void sceneChanged();        // scene()
+    void conesChanged();        // cone()
+    void environmentChanged();  // environment()
+    void probePreviewChanged(); // probePreview()
+    void failed(const QString& message);
+    // A requestModel() ended: committed to the document, or not (failed, cancelled).
+    void requestEnded(bool committed, bool cancelled);
+
+private:
+    template <class K, class V> struct Slot {
+        std::optional<K> runningKey;
+        int job = 0;
+        int generation = 0;
+        std::shared_ptr<const V> held;
+        std::optional<K> failedKey;  // the last job for this key failed or was cancelled by the user
+        bool settled(const K& k) const { return (held && held->key == k) || failedKey == k; }
+    };
+    template <class K, class V> void cancel(Slot<K, V>& slot);
+    template <class K, class V, class Work, class Land>
+    void start(Slot<K, V>& slot, JobKind kind, const QString& name, const K& key, Work work, Land land);
+
+    void onDocumentChanged(const ChangeSet& changes);
+    void update();
+    void updateCones(const Project& p, const std::shared_ptr<const ModelProduct>& model);
+    void cancelRequest();
+
+    Document* doc_;
+    // Guarded: the main window's children are destroyed in creation order, the jobs first.
+    QPointer<JobManager> jobs_;
+    Slot<scene::ModelKey, ModelProduct> model_;
+    Slot<scene::NormalsKey, SceneProduct> normals_;
+    Slot<scene::ConeKey, ConeResult> cones_[2];  // by the key's kind: relaxed, conservative
+    Slot<scene::EnvironmentKey, EnvironmentProduct> environment_;
+    Slot<scene::ProbePreviewKey, PreviewProduct> preview_;
+    // A requestModel() in flight.
+    int requestJob_ = 0;
+    int requestGeneration_ = 0;
+    std::optional<ModelInputs> requested_;
+    std::vector<JobKind> started_;
+    int dropped_ = 0;
+};
+
+}  // namespace relievo::ui
