@@ -181,7 +181,7 @@ private slots:
         const QString out = tmp.filePath("parity.png");
         QFile::remove(out);
         QProcess cli;
-        cli.start(RELIEVO_CLI, {"render", "--project", file, "--size", QString("%1x%2").arg(view.width()).arg(view.height()),
+        cli.start(qEnvironmentVariable("RELIEVO_PARITY_CLI", RELIEVO_CLI), {"render", "--project", file, "--size", QString("%1x%2").arg(view.width()).arg(view.height()),
                                 "-o", out});
         QVERIFY(cli.waitForFinished(120000));
         QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
