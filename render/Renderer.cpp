@@ -103,7 +103,7 @@ struct Renderer::Impl {
             gl().GetProgramInfoLog(p.get(), sizeof log, nullptr, log);
             throw Error("shader program " + name + " did not link: " + log);
         }
-        return p;  // the shaders go with v and f, once detached by the deletion of the program
+        return p;  // v and f are deleted here; attached, they live on until the program goes
     }
 
     GLuint program(Method m) {
