@@ -8,6 +8,7 @@
 #include "ui/Document.hpp"
 #include "ui/JobManager.hpp"
 #include "ui/MainWindow.hpp"
+#include "ui/Scheduler.hpp"
 #include "ui/Viewport.hpp"
 
 #include <QApplication>
@@ -18,6 +19,7 @@
 #include <QLabel>
 #include <QMessageBox>
 #include <QProcess>
+#include <QPushButton>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -525,6 +527,45 @@ private slots:
         QVERIFY(!vp->lightMode());
         doc->undoStack()->undo();
         QVERIFY(std::fabs(doc->project().render.light.azimuth - az) < 1e-9);
+    }
+
+    // A camera drag repaints the view and touches nothing else: no job, no panel refresh (the
+    // light colour button's style sheet, which re-polishes it, is not set again).
+    void cameraDragTouchesOnlyTheView() {
+        auto* probePanel = w->findChild<QDockWidget*>("probeDock")->widget();
+        QPushButton* colour = nullptr;
+        for (QPushButton* b : probePanel->findChildren<QPushButton*>())
+            if (!b->styleSheet().isEmpty()) colour = b;
+        QVERIFY(colour);
+        struct StyleCounter : QObject {
+            int changes = 0;
+            bool eventFilter(QObject*, QEvent* e) override {
+                if (e->type() == QEvent::StyleChange) ++changes;
+                return false;
+            }
+        } counter;
+        colour->installEventFilter(&counter);
+        w->scheduler()->clearStartedJobs();
+        int frames = 0;
+        QObject scope;
+        connect(w->viewport(), &Viewport::frameRendered, &scope, [&] { ++frames; });
+        Viewport* vp = w->viewport();
+        const QPoint c = vp->rect().center();
+        QTest::mousePress(vp, Qt::LeftButton, {}, c);
+        for (int i = 1; i <= 5; ++i) {
+            QMouseEvent move(QEvent::MouseMove, QPointF(c + QPoint(8 * i, 4 * i)), vp->mapToGlobal(QPointF(c + QPoint(8 * i, 4 * i))),
+                             Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+            QApplication::sendEvent(vp, &move);
+            QTRY_VERIFY(frames >= i);  // each move repaints
+        }
+        QTest::mouseRelease(vp, Qt::LeftButton, {}, c + QPoint(40, 20));
+        QCOMPARE(counter.changes, 0);
+        QVERIFY(w->scheduler()->startedJobs().empty());
+        QVERIFY(w->modelReady());
+        // A change of the light colour does restyle it.
+        w->document()->edit("colour", [](Project& p) { p.render.light.color = {0.5f, 0.7f, 1.0f}; });
+        QVERIFY(counter.changes > 0);
+        colour->removeEventFilter(&counter);
     }
 
     void dockLayoutIsRestored() {
