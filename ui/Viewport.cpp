@@ -135,7 +135,7 @@ void Viewport::setLightMode(bool on) {
 void Viewport::initializeGL() {
     renderer_ = std::make_unique<render::Renderer>();
     try {
-        renderer_->initialize(&qtProc);
+        renderer_->initialize(&qtProc, [] { return static_cast<void*>(QOpenGLContext::currentContext()); });
         glOk_ = true;
         glRenderer_ = QString::fromStdString(renderer_->glRendererName());
         emit glReady(glRenderer_);
@@ -191,17 +191,26 @@ void Viewport::paintGL() {
         QElapsedTimer timer;
         timer.start();
         const unsigned fbo = defaultFramebufferObject();
+        // GPU time arrives a frame or two late (the renderer never waits on its timer); until
+        // then, and whenever submitting took longer, the CPU time of the calls stands in.
+        double gpuMs = 0.0;
+        bool gpuKnown = true;
+        auto timed = [&](const render::FrameStats& f) {
+            gpuMs += f.gpuMilliseconds;
+            gpuKnown = gpuKnown && f.gpuFramesAgo >= 0;
+        };
         if (p.splitView) {
             // Two methods side by side, each a full view of the model (as the seed's figures).
             const int half = w / 2;
-            renderer_->render(s, fbo, render::Renderer::Rect{0, 0, half, h}, scale);
+            timed(renderer_->render(s, fbo, render::Renderer::Rect{0, 0, half, h}, scale));
             RenderSettings right = s;
             right.method = shown(p.splitMethod);
-            renderer_->render(right, fbo, render::Renderer::Rect{half, 0, w - half, h}, scale);
+            timed(renderer_->render(right, fbo, render::Renderer::Rect{half, 0, w - half, h}, scale));
         } else {
-            renderer_->render(s, fbo, render::Renderer::Rect{0, 0, w, h}, scale);
+            timed(renderer_->render(s, fbo, render::Renderer::Rect{0, 0, w, h}, scale));
         }
-        lastFrameMs_ = timer.nsecsElapsed() * 1e-6;
+        const double cpuMs = timer.nsecsElapsed() * 1e-6;
+        lastFrameMs_ = gpuKnown ? std::max(cpuMs, gpuMs) : cpuMs;
         lastScale_ = scale;
         if (scale >= 1.0) fullFrameMs_ = lastFrameMs_;
         QString text = p.splitView ? QString("%1 | %2").arg(QString::fromUtf8(methodName(p.render.method).data()),
