@@ -31,6 +31,8 @@
 #include <QUndoStack>
 
 #include <algorithm>
+#include <cstdio>
+#include <memory>
 
 namespace relievo::ui {
 
@@ -327,18 +329,38 @@ void MainWindow::dropEvent(QDropEvent* e) {
     e->acceptProposedAction();
 }
 
-void MainWindow::grabWhenReadyAndQuit(const QString& path) {
-    setProperty("quietErrors", true);
+void MainWindow::setBatchMode(bool on) {
+    batch_ = on;
+    setProperty("quietErrors", on);
+    if (on) {
+        // Nobody is there to answer: a moved input fails the run (openProject says which).
+        askForMovedFile = [](const QString&, const QString&) { return QString(); };
+        askSaveDiscardCancel = [](const QString&) { return int(QMessageBox::Discard); };
+    }
+}
+
+void MainWindow::grabWhenReadyAndQuit(const QString& path, int timeoutMs) {
+    setBatchMode(true);
     auto* poll = new QTimer(this);
     auto* started = new QElapsedTimer;
     started->start();
-    connect(poll, &QTimer::timeout, this, [this, path, poll, started] {
-        const bool timedOut = started->elapsed() > 120000;
+    auto finished = std::make_shared<bool>(false);
+    // A failed load or job ends the run at once: the picture would not show the project.
+    connect(scheduler_, &Scheduler::failed, this, [poll, finished](const QString&) {
+        if (*finished) return;
+        *finished = true;
+        poll->stop();
+        fprintf(stderr, "relievo: --grab: giving up after the error above\n");
+        QCoreApplication::exit(1);
+    });
+    connect(poll, &QTimer::timeout, this, [this, path, poll, started, timeoutMs, finished] {
+        if (*finished) return;
+        const bool timedOut = started->elapsed() > timeoutMs;
         if (!timedOut && (!modelReady() || jobs_->busy())) return;
         poll->stop();
-        delete started;
+        *finished = true;
         if (timedOut) {
-            fprintf(stderr, "relievo: --grab: the model did not load in time\n");
+            fprintf(stderr, "relievo: --grab: the project was not ready within %.1f s\n", timeoutMs / 1000.0);
             QCoreApplication::exit(1);
             return;
         }

@@ -36,9 +36,13 @@ public:
     void newProject();
     // Every product the project asks for is shown (or failed) and no job runs.
     bool modelReady() const;
-    // Saves a screenshot of the whole window once a refined frame of the loaded model is shown,
-    // then quits the application (exit code 0, or 1 on failure).
-    void grabWhenReadyAndQuit(const QString& path);
+    // Batch mode (--grab): no modal dialog ever; errors go to stderr; a moved input is an error.
+    void setBatchMode(bool on);
+    bool batchMode() const { return batch_; }
+    // Saves a screenshot of the whole window once a refined frame of the loaded project is shown,
+    // then quits the application: exit code 0, or 1 as soon as a load or job fails, the
+    // picture cannot be written, or `timeoutMs` passes first.
+    void grabWhenReadyAndQuit(const QString& path, int timeoutMs = 120000);
     void resetLayout();
     // Scheduler::requestModel: loads in the background, commits to the document once loaded.
     void requestModel(const QString& text, const std::function<void(Project&)>& change);
@@ -53,6 +57,7 @@ protected:
     void dropEvent(QDropEvent* e) override;
 
 private:
+    bool batch_ = false;
     void buildMenus();
     void buildDocks();
     void buildStatusBar();

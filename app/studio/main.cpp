@@ -8,6 +8,8 @@
 #include <QCommandLineParser>
 #include <QFileInfo>
 #include <QIcon>
+
+#include <cstdio>
 #include <QSurfaceFormat>
 #include <QTimer>
 
@@ -34,8 +36,11 @@ int main(int argc, char** argv) {
     parser.addHelpOption();
     parser.addVersionOption();
     QCommandLineOption grab("grab", "Save a screenshot of the window once a refined frame is shown, then exit.", "OUT.png");
+    QCommandLineOption grabTimeout("grab-timeout", "With --grab: give up (exit 1) after this many seconds (default 120).",
+                                   "SECONDS", "120");
     QCommandLineOption resetLayout("reset-layout", "Start with the default panel layout.");
     parser.addOption(grab);
+    parser.addOption(grabTimeout);
     parser.addOption(resetLayout);
     parser.addPositionalArgument("project", "A .relievo project to open.", "[PROJECT]");
     parser.process(app);
@@ -43,9 +48,21 @@ int main(int argc, char** argv) {
     relievo::ui::MainWindow window;
     if (parser.isSet(resetLayout) || parser.isSet(grab)) window.resetLayout();
     const QStringList args = parser.positionalArguments();
-    if (parser.isSet(grab)) window.setProperty("quietErrors", true);
+    int timeoutMs = 120000;
+    if (parser.isSet(grab)) {
+        // Batch mode: no dialog ever, errors on stderr, exit 1 as soon as anything fails.
+        window.setBatchMode(true);
+        bool ok = false;
+        const double seconds = parser.value(grabTimeout).toDouble(&ok);
+        if (!ok || !(seconds > 0.0) || seconds > 86400.0) {
+            fprintf(stderr, "relievo: --grab-timeout: expected seconds in (0, 86400], got '%s'\n",
+                    qPrintable(parser.value(grabTimeout)));
+            return 2;
+        }
+        timeoutMs = int(seconds * 1000.0);
+    }
     if (!args.isEmpty() && !window.openProject(args.first()) && parser.isSet(grab)) return 1;
     window.show();
-    if (parser.isSet(grab)) window.grabWhenReadyAndQuit(QFileInfo(parser.value(grab)).absoluteFilePath());
+    if (parser.isSet(grab)) window.grabWhenReadyAndQuit(QFileInfo(parser.value(grab)).absoluteFilePath(), timeoutMs);
     return app.exec();
 }
