@@ -13,6 +13,7 @@
 #include "ui/JobManager.hpp"
 #include "ui/MainWindow.hpp"
 #include "ui/Viewport.hpp"
+#include "ImageDifference.hpp"
 
 #include <QApplication>
 #include <QMessageBox>
@@ -27,30 +28,6 @@ using namespace relievo;
 using namespace relievo::ui;
 
 namespace {
-
-struct Difference {
-    double share = 0.0;  // of pixels differing by more than the tolerance in any channel
-    int worst = 0;       // largest channel difference (0..255)
-};
-
-Difference compare(const QImage& a, const QImage& b, int tolerance) {
-    Difference d;
-    if (a.size() != b.size()) return {1.0, 255};
-    const QImage x = a.convertToFormat(QImage::Format_RGB32), y = b.convertToFormat(QImage::Format_RGB32);
-    qint64 n = 0;
-    for (int j = 0; j < x.height(); ++j) {
-        auto* p = reinterpret_cast<const QRgb*>(x.constScanLine(j));
-        auto* q = reinterpret_cast<const QRgb*>(y.constScanLine(j));
-        for (int i = 0; i < x.width(); ++i) {
-            const int m = std::max({std::abs(qRed(p[i]) - qRed(q[i])), std::abs(qGreen(p[i]) - qGreen(q[i])),
-                                    std::abs(qBlue(p[i]) - qBlue(q[i]))});
-            d.worst = std::max(d.worst, m);
-            if (m > tolerance) ++n;
-        }
-    }
-    d.share = double(n) / (double(x.width()) * x.height());
-    return d;
-}
 
 // A small HDR probe with a warm bright patch, a blue sky gradient and a dark ground: every
 // lighting path sees colour and direction in it.
@@ -190,7 +167,7 @@ private slots:
         QCOMPARE(batch.size(), view.size());
         // llvmpipe runs the same shaders on the same data; differences come only from the
         // different framebuffers (Qt's FBO and OSMesa's) rounding the last bit.
-        const Difference d = compare(batch, view, 3);
+        const test::ImageDifference d = test::imageDifference(batch, view, 3);
         if (d.share >= 0.001) {
             view.save(tmp.filePath("view-failed.png"));
             qWarning("studio view kept in %s", qPrintable(tmp.filePath("view-failed.png")));

@@ -10,6 +10,7 @@
 #include "ui/MainWindow.hpp"
 #include "ui/Scheduler.hpp"
 #include "ui/Viewport.hpp"
+#include "ImageDifference.hpp"
 
 #include <QApplication>
 #include <QCheckBox>
@@ -36,18 +37,7 @@ namespace {
 
 // Share of pixels that differ by more than `tolerance` (0..255) in any channel.
 double differing(const QImage& a, const QImage& b, int tolerance = 2) {
-    if (a.size() != b.size()) return 1.0;
-    const QImage x = a.convertToFormat(QImage::Format_RGB32), y = b.convertToFormat(QImage::Format_RGB32);
-    qint64 n = 0;
-    for (int j = 0; j < x.height(); ++j) {
-        auto* p = reinterpret_cast<const QRgb*>(x.constScanLine(j));
-        auto* q = reinterpret_cast<const QRgb*>(y.constScanLine(j));
-        for (int i = 0; i < x.width(); ++i)
-            if (std::abs(qRed(p[i]) - qRed(q[i])) > tolerance || std::abs(qGreen(p[i]) - qGreen(q[i])) > tolerance ||
-                std::abs(qBlue(p[i]) - qBlue(q[i])) > tolerance)
-                ++n;
-    }
-    return double(n) / (x.width() * x.height());
+    return relievo::test::imageDifference(a, b, tolerance).share;
 }
 
 // Mean of each channel over pixels that are not the background.
