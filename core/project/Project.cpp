@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -153,11 +154,14 @@ Project projectFromJson(const std::string& text, const std::string& projectPath)
     auto fmt = j.find("format");
     if (fmt == j.end()) throw Error("'" + projectPath + "': not a Relievo project (no 'format' number)");
     if (!fmt->is_number_integer()) throw Error("'" + projectPath + "': 'format' must be a whole number");
-    const int format = fmt->get<int>();
-    if (format > projectFormat)
-        throw Error("'" + projectPath + "': written by a newer Relievo (project format " + std::to_string(format) +
+    // Compared in the JSON's own integer type: a number past int's range must not wrap to a
+    // format this program knows (2^32 + 1 is not format 1).
+    const bool newer = fmt->is_number_unsigned() ? fmt->get<std::uint64_t>() > std::uint64_t(projectFormat)
+                                                 : fmt->get<std::int64_t>() > projectFormat;
+    if (newer)
+        throw Error("'" + projectPath + "': written by a newer Relievo (project format " + fmt->dump() +
                     "; this version reads up to " + std::to_string(projectFormat) + ")");
-    if (format < 1) throw Error("'" + projectPath + "': unknown project format " + std::to_string(format));
+    if (fmt->get<std::int64_t>() < 1) throw Error("'" + projectPath + "': unknown project format " + fmt->dump());
 
     const fs::path base = fs::absolute(fs::path(projectPath)).parent_path();
     Reader in(j, projectPath);

@@ -214,6 +214,13 @@ private slots:
         refuse(R"({"format": 1, "lighting": {"placement": "ceiling"}})", "'lighting.placement' must be floor or wall");
         refuse(R"({"format": 1, "light": {"point": 1}})", "'light.point' must be true or false");
         refuse(R"({"format": 1, "display": {"background": [1, 2]}})", "'display.background' must be a list of three numbers");
+        // Integers past int's range are refused, never truncated to a format or a count that fits.
+        refuse(R"({"format": 4294967297})", "newer Relievo (project format 4294967297;");
+        refuse(R"({"format": 18446744073709551615})", "newer Relievo (project format 18446744073709551615;");
+        refuse(R"({"format": -4294967295})", "unknown project format -4294967295");
+        refuse(R"({"format": 0})", "unknown project format 0");
+        refuse(R"({"format": 1, "steps": {"linear": 4294967306}})", "'steps.linear' must be between 1 and 1024");
+        refuse(R"({"format": 1, "lighting": {"light_count": 18446744073709551615}})", "'lighting.light_count' must be between 1 and 4096");
         // A light count the studio once clamped to 1024 now reads as written.
         QCOMPARE(projectFromJson(R"({"format": 1, "lighting": {"light_count": 4096}})", "p.relievo").probe.lightCount, 4096);
     }
