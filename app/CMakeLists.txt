@@ -1,6 +1,6 @@
 # relievo-cli: batch and headless.
 add_executable(relievo-cli
-    cli/main.cpp cli/Common.cpp cli/Parsing.cpp
+    cli/main.cpp cli/Common.cpp cli/Memory.cpp cli/Parsing.cpp
     cli/AlbedoCommand.cpp cli/BenchCommand.cpp cli/ConemapCommand.cpp cli/DemoCommand.cpp cli/LightsCommand.cpp
     cli/NormalsCommand.cpp cli/ProbeCommand.cpp cli/ReliefCommand.cpp cli/RenderCommand.cpp)
 target_include_directories(relievo-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

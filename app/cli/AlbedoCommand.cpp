@@ -3,7 +3,9 @@
 #include "cli/Common.hpp"
 
 #include "core/image/Albedo.hpp"
+#include "core/image/ColorMap.hpp"
 #include "core/image/ImageIO.hpp"
+#include "core/io/OutputSet.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -21,7 +23,12 @@ struct AlbedoArgs {
 int runAlbedo(const AlbedoArgs& a) {
     requireExtension("-o", a.output, {".exr", ".png", ".tif", ".tiff"});
     // Integer inputs are sRGB-decoded, integer outputs sRGB-encoded (docs/ALGORITHMS.md §2).
-    AlbedoResult res = computeAlbedoFiles(a.flash, a.noFlash, a.calibration, a.output);
+    OutputSet outputs;
+    outputs.add(a.output);
+    const Image f = readColorImage(a.flash), d = readColorImage(a.noFlash), c = readColorImage(a.calibration);
+    const AlbedoResult res = albedoFromFlash(f, d, c, a.flash, a.noFlash, a.calibration);
+    outputs.write(a.output, [&](const std::string& tmp) { saveAlbedo(tmp, res.albedo); });
+    outputs.commit();
     if (res.undefinedPixels)
         std::cerr << "relievo-cli: warning: '" << a.calibration << "': " << res.undefinedPixels
                   << " pixels have no calibration signal (<= 0); their albedo is 0\n";
@@ -38,7 +45,8 @@ void addAlbedoCommand(CLI::App& app, Commands& commands) {
     sub->add_option("--noflash", a->noFlash, "Image without flash (EXR linear; integer files are sRGB)")->required();
     sub->add_option("--calibration", a->calibration, "Flash image of a white Lambertian target")->required();
     sub->add_option("-o,--output", a->output, "Output albedo (.exr linear float, or .png/.tif 16-bit sRGB)")->required();
-    commands.push_back({sub, [a] { return runAlbedo(*a); }});
+    addMaxPixelsOption(sub);
+    commands.push_back({sub, [a] { return runAlbedo(*a); }, [a] { return std::vector<std::string>{a->flash, a->noFlash, a->calibration}; }});
 }
 
 }  // namespace relievo::cli

@@ -267,7 +267,7 @@ void addBenchCommand(CLI::App& app, Commands& commands) {
     bench->add_option("--json", a->json, "Also write the results as JSON");
     bench->add_option("--lights", a->lights, "Light counts, e.g. 32,64,128,256,512,1024: the seed's Table 1 (sky probe)");
     bench->add_flag("--compare", a->compare, "Relief, interval and cone methods at EL 15/45/90, default and equal fetches");
-    commands.push_back({bench, [a] { return runBenchCommand(*a); }});
+    commands.push_back({bench, [a] { return runBenchCommand(*a); }, {}});
 }
 
 }  // namespace relievo::cli

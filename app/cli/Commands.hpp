@@ -3,6 +3,7 @@
 // bound to state the run function owns) and appends how to run it; main parses, runs the one
 // given and maps errors to exit codes.
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace CLI {
@@ -14,6 +15,8 @@ namespace relievo::cli {
 struct Command {
     CLI::App* subcommand = nullptr;
     std::function<int()> run;  // exit code; throws relievo::Error (exit 1) on failure
+    // The input files the run reads, for a message when memory runs out (may be empty).
+    std::function<std::vector<std::string>()> inputs;
 };
 using Commands = std::vector<Command>;
 

@@ -2,10 +2,13 @@
 
 #include "core/Error.hpp"
 #include "core/image/ImageIO.hpp"
+#include "core/io/InputFile.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <unistd.h>
 
@@ -46,6 +49,37 @@ CLI::Validator rangeOf(Param param) {
     return CLI::Range(int(p.min), int(p.max));
 }
 
+void addMaxPixelsOption(CLI::App* app) {
+    app->add_option_function<std::uint64_t>(
+           "--max-pixels", [](const std::uint64_t& n) { setPixelBudget(n, "raise it with --max-pixels"); },
+           "Refuse images of more than this many pixels (or pixels x channels over 4 per pixel), checked from the header "
+           "(default " + std::to_string(defaultMaxImagePixels) + " = 8192x8192; docs/LIMITS.md)")
+        ->check(CLI::Range(std::uint64_t(1), largestMaxImagePixels));
+}
+
+std::string largestInputText(const std::vector<std::string>& paths) {
+    std::string best;
+    std::uint64_t bestPixels = 0;
+    for (const std::string& path : paths) {
+        if (path.empty()) continue;
+        try {
+            ImageLimits any;
+            any.maxPixels = largestMaxImagePixels;
+            const ImageInfo info = probeImage(path, any);
+            const std::uint64_t pixels = std::uint64_t(info.width) * std::uint64_t(info.height);
+            if (pixels <= bestPixels) continue;
+            bestPixels = pixels;
+            std::error_code ec;
+            const auto bytes = std::filesystem::file_size(path, ec);
+            best = quotedPath(path) + " (" + std::to_string(info.width) + "x" + std::to_string(info.height) + ", " +
+                   std::to_string(info.channels) + (info.channels == 1 ? " channel" : " channels") +
+                   (ec ? std::string() : ", " + byteSizeText(bytes) + " on disk") + ")";
+        } catch (...) {  // not an image (a light set, a project): not the one that needs the memory
+        }
+    }
+    return best;
+}
+
 void DepthFlags::add(CLI::App* app) {
     app->add_flag("--invert", invert, "Depth = 1 - value (for white-is-high height maps)");
     app->add_flag("--normalise", normalise, "Rescale the depth's min..max to [0,1] instead of clamping");
@@ -53,6 +87,7 @@ void DepthFlags::add(CLI::App* app) {
     app->add_option("--max-size", maxSize, "Refuse images with a side over this many pixels")
         ->check(CLI::Range(1, limits::maxImageSide))
         ->capture_default_str();
+    addMaxPixelsOption(app);
 }
 
 DepthOptions DepthFlags::options() const {

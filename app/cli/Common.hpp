@@ -44,7 +44,15 @@ void requireExtension(const std::string& option, const std::string& path, std::i
 // CLI11 check: an option and the project file accept the same values.
 CLI::Validator rangeOf(Param param);
 
-// --invert, --normalise, --channel and --max-size: how a depth map is read.
+// --max-pixels on a subcommand that reads images: raises (or lowers) the pixel budget of every
+// image it reads (core/image/ImageIO.hpp, docs/LIMITS.md).
+void addMaxPixelsOption(CLI::App* app);
+
+// A description of the largest image among `paths` for an out-of-memory message:
+// "'big.png' (8192x8192, 4 channels, 3.1 MiB on disk)"; empty when none is a readable image.
+std::string largestInputText(const std::vector<std::string>& paths);
+
+// --invert, --normalise, --channel, --max-size and --max-pixels: how a depth map is read.
 struct DepthFlags {
     bool invert = false, normalise = false;
     std::string channel;

@@ -8,6 +8,7 @@
 #include "core/cones/ConeMapFile.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/image/NormalMap.hpp"
+#include "core/io/OutputSet.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -29,7 +30,8 @@ struct ConemapArgs {
 
 int runConemap(const ConemapArgs& a) {
     requireExtension("-o", a.output, {".exr", ".png"});
-    checkOutputPath(a.output);
+    OutputSet outputs;
+    outputs.add(a.output);
     if (a.kind != "relaxed" && a.kind != "conservative")
         throw Error("--kind: expected relaxed or conservative, got '" + a.kind + "'");
     DepthMap dm = loadDepthMap(a.depth, a.flags.options());
@@ -48,10 +50,13 @@ int runConemap(const ConemapArgs& a) {
     file.kind = co.kind;
     file.tiling = a.tiling;
     file.sourceHash = hashDepth(dm.depth);
-    if (fileExtension(a.output) == ".png")  // 8-bit cone relief texture (ALGORITHMS.md §2)
-        writeImage(a.output, packConeRelief8(file), {PixelFormat::UInt8});
-    else
-        writeConeMapFile(a.output, file);
+    outputs.write(a.output, [&](const std::string& tmp) {
+        if (fileExtension(a.output) == ".png")  // 8-bit cone relief texture (ALGORITHMS.md §2)
+            writeImage(tmp, packConeRelief8(file), {PixelFormat::UInt8});
+        else
+            writeConeMapFile(tmp, file);
+    });
+    outputs.commit();
     std::printf("%s cones for %dx%d in %.3f s; wrote %s\n", coneKindName(co.kind), dm.depth.width, dm.depth.height,
                 seconds, a.output.c_str());
     return 0;
@@ -73,7 +78,7 @@ void addConemapCommand(CLI::App& app, Commands& commands) {
     sub->add_option("-o,--output", a->output,
                     ".exr (float: normal.x normal.y cone depth) or .png (8-bit: RG = (n.xy+1)/2, B = sqrt(cone) rounded down, A = depth)")
         ->required();
-    commands.push_back({sub, [a] { return runConemap(*a); }});
+    commands.push_back({sub, [a] { return runConemap(*a); }, [a] { return std::vector<std::string>{a->depth}; }});
 }
 
 }  // namespace relievo::cli

@@ -6,6 +6,7 @@
 #include "core/Error.hpp"
 #include "core/Limits.hpp"
 #include "core/image/ImageIO.hpp"
+#include "core/io/OutputSet.hpp"
 #include "core/lighting/LightSet.hpp"
 #include "core/scene/Scene.hpp"
 
@@ -29,9 +30,13 @@ int runLights(const LightsArgs& a) {
     if (a.sampler != "median-cut") throw Error("--sampler: only median-cut is available, got '" + a.sampler + "'");
     if (a.probe.empty() && !a.sky) throw Error("lights: give --probe or --sky");
     requireExtension("-o", a.output, {".json"});
-    checkOutputPath(a.output);
-    if (!a.exr.empty()) requireExtension("--exr", a.exr, {".exr"}), checkOutputPath(a.exr);
-    if (!a.overlay.empty()) requireExtension("--overlay", a.overlay, {".png"}), checkOutputPath(a.overlay);
+    if (!a.exr.empty()) requireExtension("--exr", a.exr, {".exr"});
+    if (!a.overlay.empty()) requireExtension("--overlay", a.overlay, {".png"});
+    // All or nothing: the JSON, the EXR and the overlay are renamed into place together.
+    OutputSet outputs;
+    outputs.add(a.output);
+    if (!a.exr.empty()) outputs.add(a.exr);
+    if (!a.overlay.empty()) outputs.add(a.overlay);
     Project project;  // the probe panel's inputs: the sky at its default sun, or the file
     project.probe.demoSky = a.sky;
     project.probe.probePath = a.sky ? std::string() : a.probe;
@@ -42,9 +47,13 @@ int runLights(const LightsArgs& a) {
     warn(env.warnings);
     LightSet lights = *env.lights;
     lights.probe = a.sky ? "procedural sky" : a.probe;
-    saveLightSetJson(lights, a.output);
-    if (!a.exr.empty()) saveLightSetExr(lights, a.exr);
-    if (!a.overlay.empty()) writeImage(a.overlay, scene::buildProbePreview(env, 0.0, env.probe->width), {PixelFormat::UInt8});
+    outputs.write(a.output, [&](const std::string& tmp) { saveLightSetJson(lights, tmp); });
+    if (!a.exr.empty()) outputs.write(a.exr, [&](const std::string& tmp) { saveLightSetExr(lights, tmp); });
+    if (!a.overlay.empty())
+        outputs.write(a.overlay, [&](const std::string& tmp) {
+            writeImage(tmp, scene::buildProbePreview(env, 0.0, env.probe->width), {PixelFormat::UInt8});
+        });
+    outputs.commit();
     std::printf("%d lights from %dx%d in %.2f ms; wrote %s\n", int(lights.lights.size()), env.probe->width,
                 env.probe->height, ms, a.output.c_str());
     return 0;
@@ -64,7 +73,8 @@ void addLightsCommand(CLI::App& app, Commands& commands) {
     sub->add_option("-o,--output", a->output, "Light set as JSON")->required();
     sub->add_option("--exr", a->exr, "Also as an n x 2 float EXR (row 0 directions, row 1 powers)");
     sub->add_option("--overlay", a->overlay, "Regions and lights drawn on the tone-mapped probe (PNG)");
-    commands.push_back({sub, [a] { return runLights(*a); }});
+    addMaxPixelsOption(sub);
+    commands.push_back({sub, [a] { return runLights(*a); }, [a] { return std::vector<std::string>{a->probe}; }});
 }
 
 }  // namespace relievo::cli

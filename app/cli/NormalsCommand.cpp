@@ -4,6 +4,7 @@
 
 #include "core/image/ImageIO.hpp"
 #include "core/image/NormalMap.hpp"
+#include "core/io/OutputSet.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -23,12 +24,16 @@ struct NormalsArgs {
 
 int runNormals(const NormalsArgs& a) {
     requireExtension("-o", a.output, {".png", ".exr"});
-    checkOutputPath(a.output);
+    OutputSet outputs;
+    outputs.add(a.output);
     DepthMap dm = loadDepthMap(a.depth, a.flags.options());
     warn(dm.warnings);
-    Image n = computeNormals(dm.depth, a.depthScale, a.tiling);
-    if (fileExtension(a.output) == ".png") writeImage(a.output, encodeNormalsUnsigned(n), {PixelFormat::UInt16, {}});
-    else writeImage(a.output, n, {PixelFormat::Float, {"R", "G", "B"}});
+    const Image n = computeNormals(dm.depth, a.depthScale, a.tiling);
+    outputs.write(a.output, [&](const std::string& tmp) {
+        if (fileExtension(a.output) == ".png") writeImage(tmp, encodeNormalsUnsigned(n), {PixelFormat::UInt16, {}});
+        else writeImage(tmp, n, {PixelFormat::Float, {"R", "G", "B"}});
+    });
+    outputs.commit();
     std::cout << "wrote " << a.output << "\n";
     return 0;
 }
@@ -43,7 +48,7 @@ void addNormalsCommand(CLI::App& app, Commands& commands) {
     sub->add_option("--depth-scale", a->depthScale, "Relief depth in plane widths")->check(CLI::PositiveNumber)->capture_default_str();
     sub->add_flag("--tiling", a->tiling, "Wrap at the edges (tiling texture)");
     sub->add_option("-o,--output", a->output, "Output: .png (16-bit (n+1)/2) or .exr (float n)")->required();
-    commands.push_back({sub, [a] { return runNormals(*a); }});
+    commands.push_back({sub, [a] { return runNormals(*a); }, [a] { return std::vector<std::string>{a->depth}; }});
 }
 
 }  // namespace relievo::cli

@@ -6,6 +6,7 @@
 #include "core/Error.hpp"
 #include "core/Limits.hpp"
 #include "core/image/ImageIO.hpp"
+#include "core/io/OutputSet.hpp"
 #include "core/lighting/Probe.hpp"
 #include "core/project/Parameters.hpp"
 
@@ -25,7 +26,8 @@ struct SkyArgs {
 
 int runSky(const SkyArgs& a) {
     requireExtension("-o", a.output, {".exr"});
-    checkOutputPath(a.output);
+    OutputSet outputs;
+    outputs.add(a.output);
     auto sun = parseNumberList("--sun", a.sun, 2, 2, "AZ,EL in degrees");
     if (sun[1] < -90.0 || sun[1] > 90.0)
         throw Error("--sun: the elevation must be between -90 and 90 degrees, got '" + a.sun + "'");
@@ -34,7 +36,9 @@ int runSky(const SkyArgs& a) {
     if (w != 2 * h) throw Error("--size: a lat-long probe is twice as wide as tall, got '" + a.size + "'");
     SkyParameters sp;
     sp.sunAzimuth = sun[0], sp.sunElevation = sun[1], sp.turbidity = a.turbidity;
-    writeImage(a.output, makeSkyProbe(w, h, sp), {PixelFormat::Float, {"R", "G", "B"}});
+    const Image sky = makeSkyProbe(w, h, sp);
+    outputs.write(a.output, [&](const std::string& tmp) { writeImage(tmp, sky, {PixelFormat::Float, {"R", "G", "B"}}); });
+    outputs.commit();
     std::printf("wrote %s\n", a.output.c_str());
     return 0;
 }
@@ -51,7 +55,7 @@ void addProbeCommand(CLI::App& app, Commands& commands) {
     sky->add_option("--size", a->size, "WxH, W = 2H")->capture_default_str();
     sky->add_option("-o,--output", a->output, "Output .exr")->required();
     // `probe` requires a subcommand, so once parsed its only one, `sky`, was given.
-    commands.push_back({probe, [a] { return runSky(*a); }});
+    commands.push_back({probe, [a] { return runSky(*a); }, {}});
 }
 
 }  // namespace relievo::cli

@@ -3,8 +3,10 @@
 #include "cli/Common.hpp"
 
 #include "core/Error.hpp"
+#include "core/io/InputFile.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/image/NormalMap.hpp"
+#include "core/io/OutputSet.hpp"
 #include "core/relief/ReliefInputs.hpp"
 
 #include <CLI/CLI.hpp>
@@ -25,7 +27,8 @@ struct ReliefArgs {
 
 int runRelief(const ReliefArgs& a) {
     requireExtension("-o", a.output, {".png", ".exr"});
-    checkOutputPath(a.output);
+    OutputSet outputs;
+    outputs.add(a.output);
     ReliefInputOptions io;
     io.depthPath = a.depth;
     io.normalsPath = a.normals;
@@ -35,9 +38,12 @@ int runRelief(const ReliefArgs& a) {
     ReliefInputs in = loadReliefInputs(io);
     warn(in.warnings);
     if (in.normals.width != in.depth.width || in.normals.height != in.depth.height)
-        throw Error("'" + a.normals + "': the normal map must have the depth map's size to be packed with it");
+        throw Error(quotedPath(a.normals) + ": the normal map must have the depth map's size to be packed with it");
     const bool png = fileExtension(a.output) == ".png";
-    writeImage(a.output, packRelief(in.normals, in.depth, png), {png ? PixelFormat::UInt16 : PixelFormat::Float, {}});
+    outputs.write(a.output, [&](const std::string& tmp) {
+        writeImage(tmp, packRelief(in.normals, in.depth, png), {png ? PixelFormat::UInt16 : PixelFormat::Float, {}});
+    });
+    outputs.commit();
     std::cout << "wrote " << a.output << "\n";
     return 0;
 }
@@ -53,7 +59,7 @@ void addReliefCommand(CLI::App& app, Commands& commands) {
     sub->add_option("--depth-scale", a->depthScale, "Relief depth in plane widths (for Sobel normals)")->check(CLI::PositiveNumber)->capture_default_str();
     sub->add_flag("--tiling", a->tiling, "Wrap at the edges (tiling texture)");
     sub->add_option("-o,--output", a->output, "Output: .png (16-bit, RGB = (n+1)/2) or .exr (float, RGB = n)")->required();
-    commands.push_back({sub, [a] { return runRelief(*a); }});
+    commands.push_back({sub, [a] { return runRelief(*a); }, [a] { return std::vector<std::string>{a->depth, a->normals}; }});
 }
 
 }  // namespace relievo::cli

@@ -6,11 +6,13 @@
 #include "cli/Parsing.hpp"
 
 #include "core/Error.hpp"
+#include "core/io/InputFile.hpp"
 #include "core/Limits.hpp"
 #include "core/cones/ConeMapFile.hpp"
 #include "core/image/ColorMap.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/image/NormalMap.hpp"
+#include "core/io/OutputSet.hpp"
 #include "core/project/Project.hpp"
 #include "core/scene/Scene.hpp"
 #include "render/HeadlessContext.hpp"
@@ -19,14 +21,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 
 namespace relievo::cli {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -161,7 +160,7 @@ SceneProducts withConeFile(const std::string& cone, const Project& p, bool hasMo
     if (!wantRelaxed && file.kind == ConeKind::Relaxed)
         throw Error("--cone: '" + cone + "' holds relaxed cones, which are unsafe for cone-conservative");
     if (wantRelaxed && file.kind == ConeKind::Conservative)
-        warn({"'" + cone + "' holds conservative cones: " + std::string(methodName(method)) +
+        warn({quotedPath(cone) + " holds conservative cones: " + std::string(methodName(method)) +
               " will be correct but slower than with relaxed cones"});
     SceneProducts out;
     if (hasModel) {
@@ -176,7 +175,7 @@ SceneProducts withConeFile(const std::string& cone, const Project& p, bool hasMo
         if (!p.model.colorPath.empty()) {
             ColorMap cm = loadColorMap(p.model.colorPath, ImageLimits{maxSize});
             if (!sameAspect(out.model.depth.width, out.model.depth.height, cm.rgba.width, cm.rgba.height))
-                throw Error("'" + p.model.colorPath + "': the colour map's aspect differs from the cone map's");
+                throw Error(quotedPath(p.model.colorPath) + ": the colour map's aspect differs from the cone map's");
             out.model.color = std::move(cm.rgba);
         }
         out.normals = computeNormals(out.model.depth, p.render.depthScale, p.render.tiling);
@@ -230,7 +229,7 @@ int runRender(const RenderArgs& a) {
         // The project supplies the model and every parameter; only the outputs and size are ours.
         project = loadProjectFile(a.project);
         for (const MissingInput& m : missingInputs(project))
-            throw Error("'" + a.project + "': its " + m.role + " image '" + m.path + "' was not found");
+            throw Error(quotedPath(a.project) + ": its " + m.role + " image " + quotedPath(m.path) + " was not found");
     } else {
         project = projectFrom(a);
         hasModel = a.inputs.demo || !a.inputs.depthPath.empty() || !a.inputs.reliefPath.empty();
@@ -238,11 +237,11 @@ int runRender(const RenderArgs& a) {
     int width = 0, height = 0;
     parseSize("--size", a.size, limits::maxImageSide, width, height);
     requireExtension("-o", a.output, {".png", ".exr"});
-    checkOutputPath(a.output);
-    if (!a.hits.empty()) {
-        requireExtension("--hits", a.hits, {".exr"});
-        checkOutputPath(a.hits);
-    }
+    if (!a.hits.empty()) requireExtension("--hits", a.hits, {".exr"});
+    // All or nothing: both files go to temporaries, renamed only when both are complete.
+    OutputSet outputs;
+    outputs.add(a.output);
+    if (!a.hits.empty()) outputs.add(a.hits);
     if (!a.cone.empty()) requireExtension("--cone", a.cone, {".exr"});
 
     const int maxSize = a.project.empty() ? a.depth.maxSize : limits::maxImageSide;
@@ -264,23 +263,21 @@ int runRender(const RenderArgs& a) {
     render::OffscreenTarget target(renderer);
     target.resize(width, height);
     renderer.render(project.render, target.framebuffer(), width, height, !a.hits.empty());
-    // Both files are complete in memory before either is written.
     const bool png = fileExtension(a.output) == ".png";
-    Image picture = png ? renderer.readDisplay(target.framebuffer()) : renderer.readRadiance();
-    Image hits;
-    if (!a.hits.empty()) hits = hitsImage(renderer.readRays(), renderer.readHits());
-    writeImage(a.output, picture,
-               {png ? PixelFormat::UInt8 : PixelFormat::Float, png ? std::vector<std::string>{} : std::vector<std::string>{"R", "G", "B", "A"}});
+    {
+        const Image picture = png ? renderer.readDisplay(target.framebuffer()) : renderer.readRadiance();
+        outputs.write(a.output, [&](const std::string& tmp) {
+            writeImage(tmp, picture,
+                       {png ? PixelFormat::UInt8 : PixelFormat::Float,
+                        png ? std::vector<std::string>{} : std::vector<std::string>{"R", "G", "B", "A"}});
+        });
+    }
     if (!a.hits.empty()) {
-        try {
-            writeImage(a.hits, hits, {PixelFormat::Float, hitChannelNames});
-        } catch (const Error&) {
-            std::error_code ec;
-            fs::remove(a.output, ec);  // a failed command leaves no output behind
-            throw;
-        }
+        const Image hits = hitsImage(renderer.readRays(), renderer.readHits());
+        outputs.write(a.hits, [&](const std::string& tmp) { writeImage(tmp, hits, {PixelFormat::Float, hitChannelNames}); });
     }
     renderer.release();
+    outputs.commit();
     std::cout << "wrote " << a.output << (a.hits.empty() ? "" : " and " + a.hits) << "\n";
     return 0;
 }
@@ -326,7 +323,21 @@ void addRenderCommand(CLI::App& app, Commands& commands) {
     render->add_flag("--sh9", r->sh9, "Unshadowed SH9 irradiance of the probe (or of the light set) instead of lights");
     render->add_flag("--probe-background", r->probeBackground, "Draw the probe where no relief is");
     render->add_option("--cone", r->cone, "Cone map (from relievo-cli conemap) for the cone methods; default: computed or cached");
-    commands.push_back({render, [r] { return runRender(*r); }});
+    auto inputs = [r] {
+        std::vector<std::string> files{r->inputs.depthPath, r->inputs.colorPath, r->inputs.normalsPath, r->inputs.reliefPath,
+                                       r->probe, r->cone};
+        if (!r->project.empty()) {
+            try {
+                const Project p = loadProjectFile(r->project);
+                for (const std::string* f : {&p.model.depthPath, &p.model.colorPath, &p.model.normalsPath, &p.model.reliefPath,
+                                             &p.model.conePath, &p.probe.probePath})
+                    files.push_back(*f);
+            } catch (const Error&) {
+            }
+        }
+        return files;
+    };
+    commands.push_back({render, [r] { return runRender(*r); }, inputs});
 }
 
 }  // namespace relievo::cli

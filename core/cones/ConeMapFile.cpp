@@ -1,6 +1,7 @@
 #include "core/cones/ConeMapFile.hpp"
 
 #include "core/Error.hpp"
+#include "core/io/InputFile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -55,18 +56,18 @@ ConeMapFile readConeMapFile(const std::string& path) {
     const int nx = channelIndex(info, "normal.x"), ny = channelIndex(info, "normal.y");
     const int cc = channelIndex(info, "cone"), dc = channelIndex(info, "depth");
     if (nx < 0 || ny < 0 || cc < 0 || dc < 0)
-        throw Error("'" + path + "': not a cone map (it needs the channels normal.x, normal.y, cone and depth)");
+        throw Error(quotedPath(path) + ": not a cone map (it needs the channels normal.x, normal.y, cone and depth)");
     ConeMapFile f;
     auto kind = info.attributes.find("relievo:cone_kind");
     if (kind == info.attributes.end() || (kind->second != "relaxed" && kind->second != "conservative"))
-        throw Error("'" + path + "': not a cone map (no relievo:cone_kind attribute of relaxed or conservative)");
+        throw Error(quotedPath(path) + ": not a cone map (no relievo:cone_kind attribute of relaxed or conservative)");
     f.kind = kind->second == "relaxed" ? ConeKind::Relaxed : ConeKind::Conservative;
     auto tiling = info.attributes.find("relievo:tiling");
     f.tiling = tiling != info.attributes.end() && tiling->second == "1";
     auto hash = info.attributes.find("relievo:source_hash");
     bool ok = false;
     if (hash != info.attributes.end()) f.sourceHash = parseHex(hash->second, ok);
-    if (!ok) throw Error("'" + path + "': the cone map has no valid relievo:source_hash attribute");
+    if (!ok) throw Error(quotedPath(path) + ": the cone map has no valid relievo:source_hash attribute");
     f.depth = Image(img.width, img.height, 1);
     f.cone = Image(img.width, img.height, 1);
     f.normals = Image(img.width, img.height, 3);
@@ -82,7 +83,7 @@ ConeMapFile readConeMapFile(const std::string& path) {
             f.normals.at(x, y, 1) = b;
             f.normals.at(x, y, 2) = std::sqrt(std::max(0.0f, 1.0f - a * a - b * b));
         }
-    if (bad) throw Error("'" + path + "': " + std::to_string(bad) + " texels hold invalid values (NaN, depth outside [0,1] or a negative cone)");
+    if (bad) throw Error(quotedPath(path) + ": " + std::to_string(bad) + " texels hold invalid values (NaN, depth outside [0,1] or a negative cone)");
     return f;
 }
 

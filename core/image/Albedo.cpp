@@ -1,6 +1,7 @@
 #include "core/image/Albedo.hpp"
 
 #include "core/Error.hpp"
+#include "core/io/InputFile.hpp"
 #include "core/image/ColorMap.hpp"
 
 #include <algorithm>
@@ -15,16 +16,16 @@ std::string sizeText(const Image& i) { return std::to_string(i.width) + "x" + st
 AlbedoResult albedoFromFlash(const Image& f, const Image& d, const Image& c, const std::string& fn,
                              const std::string& dn, const std::string& cn) {
     if (f.width != d.width || f.height != d.height)
-        throw Error("'" + dn + "' is " + sizeText(d) + " but '" + fn + "' is " + sizeText(f) +
+        throw Error(quotedPath(dn) + " is " + sizeText(d) + " but '" + fn + "' is " + sizeText(f) +
                     ": flash and no-flash images must have the same size");
     if (f.width != c.width || f.height != c.height)
-        throw Error("'" + cn + "' is " + sizeText(c) + " but '" + fn + "' is " + sizeText(f) +
+        throw Error(quotedPath(cn) + " is " + sizeText(c) + " but '" + fn + "' is " + sizeText(f) +
                     ": the calibration image must have the same size");
     if (f.channels != d.channels)
-        throw Error("'" + fn + "' and '" + dn + "' have different channel counts (" + std::to_string(f.channels) +
+        throw Error(quotedPath(fn) + " and '" + dn + "' have different channel counts (" + std::to_string(f.channels) +
                     " and " + std::to_string(d.channels) + ")");
     if (c.channels != f.channels && c.channels != 1)
-        throw Error("'" + cn + "' has " + std::to_string(c.channels) + " channels; it needs " +
+        throw Error(quotedPath(cn) + " has " + std::to_string(c.channels) + " channels; it needs " +
                     std::to_string(f.channels) + " or 1");
     AlbedoResult r;
     r.albedo = Image(f.width, f.height, f.channels);

@@ -1,6 +1,7 @@
 #include "core/image/ColorMap.hpp"
 
 #include "core/Error.hpp"
+#include "core/io/InputFile.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -146,7 +147,7 @@ const SrgbTable& srgbTable() {
 
 // `yellowMarksHoles`: the pipeline's marker is an integer colour, (255,255,0) exactly.
 ColorMap convertColor(const Image& img, bool srgbEncoded, bool yellowMarksHoles, const std::string& name) {
-    if (img.width <= 0 || img.height <= 0) throw Error("'" + name + "': image has zero size");
+    if (img.width <= 0 || img.height <= 0) throw Error(quotedPath(name) + ": image has zero size");
     ColorMap cm;
     cm.rgba = Image(img.width, img.height, 4, 1.0f);
     std::atomic<std::size_t> bad{0}, noData{0};
@@ -170,7 +171,7 @@ ColorMap convertColor(const Image& img, bool srgbEncoded, bool yellowMarksHoles,
         bad += rowBad;
         noData += rowNoData;
     });
-    if (bad) throw Error("'" + name + "': " + std::to_string(bad.load()) + " colour values are NaN or infinite");
+    if (bad) throw Error(quotedPath(name) + ": " + std::to_string(bad.load()) + " colour values are NaN or infinite");
     cm.noDataPixels = noData;
     if (cm.noDataPixels) dilateIntoHoles(cm.rgba);
     return cm;

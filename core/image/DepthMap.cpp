@@ -1,6 +1,7 @@
 #include "core/image/DepthMap.hpp"
 
 #include "core/Error.hpp"
+#include "core/io/InputFile.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -27,7 +28,7 @@ int resolveChannel(const std::string& name, const Image& img, const std::string&
             int c = std::stoi(wanted);
             if (c < img.channels) return c;
         }
-        throw Error("'" + name + "': has no channel '" + wanted + "' (it has " + std::to_string(img.channels) +
+        throw Error(quotedPath(name) + ": has no channel '" + wanted + "' (it has " + std::to_string(img.channels) +
                     " channels)");
     }
     if (img.channels == 1 || img.channels == 2) return 0;  // grey, or grey + alpha
@@ -43,12 +44,12 @@ int resolveChannel(const std::string& name, const Image& img, const std::string&
                 }
             }
         if (differing)
-            throw Error("'" + name + "': is a colour image, not a depth map (its R, G, B channels differ at " +
+            throw Error(quotedPath(name) + ": is a colour image, not a depth map (its R, G, B channels differ at " +
                         std::to_string(differing) + " pixels, first at (" + std::to_string(fx) + ", " +
                         std::to_string(fy) + ")); choose one channel with --channel");
         return 0;
     }
-    throw Error("'" + name + "': has " + std::to_string(img.channels) +
+    throw Error(quotedPath(name) + ": has " + std::to_string(img.channels) +
                 " channels; a depth map has 1 (or grey + alpha, or RGB grey); choose one with --channel");
 }
 
@@ -57,7 +58,7 @@ int resolveChannel(const std::string& name, const Image& img, const std::string&
 DepthMap depthFromImage(const Image& img, const std::string& name, const DepthOptions& options,
                         const std::vector<std::string>& channelNames) {
     if (img.width <= 0 || img.height <= 0 || img.channels <= 0)
-        throw Error("'" + name + "': image has zero size");
+        throw Error(quotedPath(name) + ": image has zero size");
     int ch = resolveChannel(name, img, options.channel, channelNames);
     DepthMap out;
     out.depth = Image(img.width, img.height, 1);
@@ -76,13 +77,13 @@ DepthMap depthFromImage(const Image& img, const std::string& name, const DepthOp
             hi = std::max(hi, double(v));
         }
     if (bad)
-        throw Error("'" + name + "': " + std::to_string(bad) + " depth values are NaN or infinite, first at pixel (" +
+        throw Error(quotedPath(name) + ": " + std::to_string(bad) + " depth values are NaN or infinite, first at pixel (" +
                     std::to_string(bx) + ", " + std::to_string(by) + ")");
     out.rawMin = lo;
     out.rawMax = hi;
     if (options.normalise) {
         double range = hi - lo;
-        if (range <= 0.0) out.warnings.push_back("'" + name + "': depth is constant; normalised to 0 (flat)");
+        if (range <= 0.0) out.warnings.push_back(quotedPath(name) + ": depth is constant; normalised to 0 (flat)");
         for (float& v : out.depth.pixels) v = range > 0.0 ? float((v - lo) / range) : 0.0f;
     } else if (lo < 0.0 || hi > 1.0) {
         std::size_t clamped = 0;
@@ -91,7 +92,7 @@ DepthMap depthFromImage(const Image& img, const std::string& name, const DepthOp
                 v = std::clamp(v, 0.0f, 1.0f);
                 ++clamped;
             }
-        out.warnings.push_back("'" + name + "': " + std::to_string(clamped) + " depth values outside [0,1] (range " +
+        out.warnings.push_back(quotedPath(name) + ": " + std::to_string(clamped) + " depth values outside [0,1] (range " +
                                std::to_string(lo) + " .. " + std::to_string(hi) +
                                ") were clamped; use normalise to rescale instead");
     }

@@ -1,6 +1,7 @@
 #include "core/image/NormalMap.hpp"
 
 #include "core/Error.hpp"
+#include "core/io/InputFile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -41,7 +42,7 @@ Image computeNormals(const Image& depth, double s, bool tiling, Progress* progre
 
 Image decodeNormals(const Image& stored, bool storedUnsigned, const std::string& name) {
     if (stored.channels < 3)
-        throw Error("'" + name + "': a normal map needs 3 channels (RGB = xyz), it has " +
+        throw Error(quotedPath(name) + ": a normal map needs 3 channels (RGB = xyz), it has " +
                     std::to_string(stored.channels));
     Image n(stored.width, stored.height, 3);
     std::size_t bad = 0;
@@ -60,7 +61,7 @@ Image decodeNormals(const Image& stored, bool storedUnsigned, const std::string&
             for (int c = 0; c < 3; ++c) n.at(x, y, c) = float(v[c] / len);
         }
     if (bad)
-        throw Error("'" + name + "': " + std::to_string(bad) + " normals are zero-length, NaN or infinite");
+        throw Error(quotedPath(name) + ": " + std::to_string(bad) + " normals are zero-length, NaN or infinite");
     return n;
 }
 
@@ -81,7 +82,7 @@ ReliefTexture loadReliefTexture(const std::string& path, const ImageLimits& limi
     ImageInfo info;
     Image stored = readImage(path, &info, limits);
     if (stored.channels != 4)
-        throw Error("'" + path + "': a relief texture needs 4 channels (RGB = normal, A = depth), it has " +
+        throw Error(quotedPath(path) + ": a relief texture needs 4 channels (RGB = normal, A = depth), it has " +
                     std::to_string(stored.channels));
     ReliefTexture rt;
     rt.normals = decodeNormals(stored, !info.isFloat, path);
@@ -93,7 +94,7 @@ ReliefTexture loadReliefTexture(const std::string& path, const ImageLimits& limi
             if (!std::isfinite(d)) ++bad;
             rt.depth.at(x, y) = std::isfinite(d) ? std::clamp(d, 0.0f, 1.0f) : 0.0f;
         }
-    if (bad) throw Error("'" + path + "': " + std::to_string(bad) + " depth values (alpha) are NaN or infinite");
+    if (bad) throw Error(quotedPath(path) + ": " + std::to_string(bad) + " depth values (alpha) are NaN or infinite");
     return rt;
 }
 

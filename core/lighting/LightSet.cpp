@@ -3,18 +3,16 @@
 #include "core/image/AtomicFile.hpp"
 #include "core/Error.hpp"
 #include "core/image/ImageIO.hpp"
+#include "core/io/InputFile.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 namespace relievo {
-namespace fs = std::filesystem;
 
 glm::dvec3 LightSet::totalPower() const {
     glm::dvec3 t(0.0);
@@ -37,49 +35,81 @@ void saveLightSetJson(const LightSet& set, const std::string& path) {
     writeFileAtomically(path, out.str());
 }
 
+namespace {
+
+// Within this of 1: JSON holds 17 significant digits, float EXR about 7 (half EXR about 3).
+constexpr double jsonUnitTolerance = 1e-6;
+constexpr double exrUnitTolerance = 1e-3;
+
+// Checks one light as read; `where` is "light 3" for messages. Directions must be finite and
+// of unit length (within `tolerance`), powers finite, non-negative and within a float.
+void checkLight(const std::string& path, std::size_t index, const SampledLight& l, double tolerance) {
+    const std::string where = quotedPath(path) + ": light " + std::to_string(index) + " ";
+    auto text = [](const glm::dvec3& v) {
+        std::ostringstream o;
+        o << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+        return o.str();
+    };
+    for (int c = 0; c < 3; ++c)
+        if (!std::isfinite(l.direction[c])) throw Error(where + "has a non-finite direction " + text(l.direction));
+    for (int c = 0; c < 3; ++c)
+        if (!std::isfinite(l.power[c]) || l.power[c] < 0)
+            throw Error(where + "has a negative or non-finite power " + text(l.power));
+    const double len = std::sqrt(l.direction.x * l.direction.x + l.direction.y * l.direction.y + l.direction.z * l.direction.z);
+    if (!(std::fabs(len - 1.0) <= tolerance))
+        throw Error(where + "has a direction of length " + std::to_string(len) + "; light directions must be unit vectors");
+    if (std::max({l.power.x, l.power.y, l.power.z}) > FLT_MAX) throw Error(where + "has a power that does not fit a 32-bit float");
+}
+
+std::string tooMany(std::size_t n) {
+    return std::to_string(n) + " lights; at most " + std::to_string(maxLightSetSize) + " can be rendered";
+}
+
+}  // namespace
+
 LightSet loadLightSetJson(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw Error("'" + path + "': file not found or unreadable");
+    const std::string text = readInputFile(path, maxLightSetJsonBytes, "light set");  // the gate
     nlohmann::json j;
     try {
-        f >> j;
+        j = nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception&) {
-        throw Error("'" + path + "': not a valid light set (damaged or truncated JSON)");
+        throw Error(quotedPath(path) + ": not a valid light set (damaged or truncated JSON)");
     }
-    auto fail = [&](const std::string& what) { return Error("'" + path + "': " + what); };
-    if (!j.is_object() || !j.contains("format") || !j["format"].is_number_integer()) throw fail("not a light set (no 'format')");
+    auto fail = [&](const std::string& what) { return Error(quotedPath(path) + ": " + what); };
+    if (!j.is_object() || !j.contains("format")) throw fail("not a light set (no 'format')");
+    // A whole number that fits: 1.0, 1e300 or 2^64 is not format 1.
+    if (!j["format"].is_number_integer()) throw fail("'format' must be a whole number, got " + j["format"].dump());
     if (j["format"] != 1) throw fail("light set format " + j["format"].dump() + " is not known");
     LightSet s;
     if (j.contains("sampler") && j["sampler"].is_string()) s.sampler = j["sampler"];
     if (j.contains("probe") && j["probe"].is_string()) s.probe = j["probe"];
     if (!j.contains("lights") || !j["lights"].is_array()) throw fail("'lights' must be a list");
     if (j["lights"].empty()) throw fail("the light set has no lights");
-    if (j["lights"].size() > std::size_t(maxLightSetSize))
-        throw fail(std::to_string(j["lights"].size()) + " lights; at most " + std::to_string(maxLightSetSize) + " can be rendered");
+    if (j["lights"].size() > std::size_t(maxLightSetSize)) throw fail(tooMany(j["lights"].size()));
+    std::size_t index = 0;
     for (const auto& l : j["lights"]) {
+        const std::string where = "light " + std::to_string(index) + ": ";
+        if (!l.is_object()) throw fail(where + "each light must be an object with 'direction' and 'power'");
         auto vec = [&](const char* key) {
-            if (!l.contains(key) || !l[key].is_array() || l[key].size() != 3) throw fail(std::string("each light needs '") + key + "' as three numbers");
+            if (!l.contains(key) || !l[key].is_array() || l[key].size() != 3)
+                throw fail(where + "each light needs '" + key + "' as three numbers");
             glm::dvec3 v;
             for (int i = 0; i < 3; ++i) {
-                if (!l[key][i].is_number()) throw fail(std::string("'") + key + "' must hold numbers");
+                if (!l[key][i].is_number()) throw fail(where + quotedPath(key) + " must hold numbers");
                 v[i] = l[key][i].get<double>();
-                if (!std::isfinite(v[i])) throw fail(std::string("'") + key + "' holds a non-finite number");
             }
             return v;
         };
         SampledLight light{vec("direction"), vec("power")};
-        const double len = std::sqrt(light.direction.x * light.direction.x + light.direction.y * light.direction.y +
-                                     light.direction.z * light.direction.z);
-        if (std::fabs(len - 1.0) > 1e-6) throw fail("light directions must be unit vectors");
-        if (light.power.x < 0 || light.power.y < 0 || light.power.z < 0) throw fail("light powers must not be negative");
-        if (std::max({light.power.x, light.power.y, light.power.z}) > FLT_MAX) throw fail("light powers must fit a 32-bit float");
+        checkLight(path, index, light, jsonUnitTolerance);
         s.lights.push_back(light);
+        ++index;
     }
     return s;
 }
 
 void saveLightSetExr(const LightSet& set, const std::string& path) {
-    if (set.lights.empty()) throw Error("'" + path + "': an empty light set cannot be written as an image");
+    if (set.lights.empty()) throw Error(quotedPath(path) + ": an empty light set cannot be written as an image");
     Image img(int(set.lights.size()), 2, 3);
     for (int i = 0; i < img.width; ++i)
         for (int c = 0; c < 3; ++c) {
@@ -90,21 +120,23 @@ void saveLightSetExr(const LightSet& set, const std::string& path) {
 }
 
 LightSet loadLightSetExr(const std::string& path) {
+    // The header first: an image that is not n x 2, or holds too many lights, is refused
+    // before its pixels are decoded.
+    const ImageInfo header = probeImage(path);
+    if (header.height != 2 || header.channels < 3)
+        throw Error(quotedPath(path) + ": a light set image is n x 2 with RGB channels, this one is " + std::to_string(header.width) +
+                    "x" + std::to_string(header.height) + " with " + std::to_string(header.channels) + " channels");
+    if (header.width > maxLightSetSize) throw Error(quotedPath(path) + ": " + tooMany(std::size_t(header.width)));
     Image img = readImage(path);
-    if (img.height != 2 || img.channels < 3) throw Error("'" + path + "': a light set image is n x 2 with RGB channels");
-    if (img.width > maxLightSetSize)
-        throw Error("'" + path + "': " + std::to_string(img.width) + " lights; at most " + std::to_string(maxLightSetSize) + " can be rendered");
+    if (img.height != 2 || img.channels < 3 || img.width > maxLightSetSize)
+        throw Error(quotedPath(path) + ": a light set image is n x 2 with RGB channels");
     LightSet s;
     for (int i = 0; i < img.width; ++i) {
         SampledLight l;
         for (int c = 0; c < 3; ++c) l.direction[c] = img.at(i, 0, c), l.power[c] = img.at(i, 1, c);
-        const double len = std::sqrt(l.direction.x * l.direction.x + l.direction.y * l.direction.y + l.direction.z * l.direction.z);
-        if (!(len > 0.5)) throw Error("'" + path + "': light " + std::to_string(i) + " has no direction");
-        for (int c = 0; c < 3; ++c)
-            if (!std::isfinite(l.power[c]) || l.power[c] < 0.0)
-                throw Error("'" + path + "': light " + std::to_string(i) + " has a negative or non-finite power");
-        l.direction /= len;  // float storage: renormalise
-        s.lights.push_back(l);
+        checkLight(path, std::size_t(i), l, exrUnitTolerance);
+        l.direction /= std::sqrt(l.direction.x * l.direction.x + l.direction.y * l.direction.y + l.direction.z * l.direction.z);
+        s.lights.push_back(l);  // float storage: renormalised
     }
     return s;
 }

@@ -1,6 +1,7 @@
 #include "core/lighting/Probe.hpp"
 
 #include "core/Error.hpp"
+#include "core/io/InputFile.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -23,9 +24,9 @@ double pixelSolidAngle(int y, int width, int height) {
 }
 
 Probe probeFromImage(Image img, const std::string& name) {
-    if (img.width <= 0 || img.height <= 0) throw Error("'" + name + "': image has zero size");
+    if (img.width <= 0 || img.height <= 0) throw Error(quotedPath(name) + ": image has zero size");
     if (img.width != 2 * img.height)
-        throw Error("'" + name + "': a latitude-longitude probe is twice as wide as it is tall; this one is " +
+        throw Error(quotedPath(name) + ": a latitude-longitude probe is twice as wide as it is tall; this one is " +
                     std::to_string(img.width) + "x" + std::to_string(img.height));
     Probe p;
     p.radiance = Image(img.width, img.height, 3);
@@ -45,16 +46,21 @@ Probe probeFromImage(Image img, const std::string& name) {
                 p.radiance.at(x, y, c) = v;
             }
     if (bad)
-        throw Error("'" + name + "': " + std::to_string(bad) + " values are NaN or infinite, first at pixel (" +
+        throw Error(quotedPath(name) + ": " + std::to_string(bad) + " values are NaN or infinite, first at pixel (" +
                     std::to_string(bx) + ", " + std::to_string(by) + ")");
-    if (negative) p.warnings.push_back("'" + name + "': " + std::to_string(negative) + " negative values were clamped to 0");
+    if (negative) p.warnings.push_back(quotedPath(name) + ": " + std::to_string(negative) + " negative values were clamped to 0");
     return p;
 }
 
 Probe loadProbe(const std::string& path, const ImageLimits& limits) {
+    // The shape from the header: a map that is not 2:1 is refused before it is decoded.
+    const ImageInfo header = probeImage(path, limits);
+    if (header.width != 2 * header.height)
+        throw Error(quotedPath(path) + ": a latitude-longitude probe is twice as wide as it is tall; this one is " +
+                    std::to_string(header.width) + "x" + std::to_string(header.height));
     ImageInfo info;
     Image img = readImage(path, &info, limits);
-    if (img.channels == 2 || img.channels < 1) throw Error("'" + path + "': a probe needs RGB (or grey) channels");
+    if (img.channels == 2 || img.channels < 1) throw Error(quotedPath(path) + ": a probe needs RGB (or grey) channels");
     return probeFromImage(std::move(img), path);
 }
 

@@ -4,6 +4,7 @@
 
 #include "core/image/AtomicFile.hpp"
 #include "core/Error.hpp"
+#include "core/io/InputFile.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -33,7 +34,7 @@ public:
     Reader(const json& root, std::string file) : root_(root), file_(std::move(file)) {}
 
     [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-        throw Error("'" + file_ + "': '" + key + "' " + what);
+        throw Error(quotedPath(file_) + ": '" + key + "' " + what);
     }
     const json* find(const std::string& key) const {
         const json* node = &root_;
@@ -147,21 +148,24 @@ Project projectFromJson(const std::string& text, const std::string& projectPath)
     try {
         j = json::parse(text);
     } catch (const json::parse_error& e) {
-        throw Error("'" + projectPath + "': not a valid project file (damaged or truncated JSON at byte " +
+        throw Error(quotedPath(projectPath) + ": not a valid project file (damaged or truncated JSON at byte " +
                     std::to_string(e.byte) + ")");
+    } catch (const json::exception&) {
+        // A number the parser cannot hold (e.g. 1E1111): damaged, not a crash.
+        throw Error(quotedPath(projectPath) + ": not a valid project file (a number out of range)");
     }
-    if (!j.is_object()) throw Error("'" + projectPath + "': not a project file (expected a JSON object)");
+    if (!j.is_object()) throw Error(quotedPath(projectPath) + ": not a project file (expected a JSON object)");
     auto fmt = j.find("format");
-    if (fmt == j.end()) throw Error("'" + projectPath + "': not a Relievo project (no 'format' number)");
-    if (!fmt->is_number_integer()) throw Error("'" + projectPath + "': 'format' must be a whole number");
+    if (fmt == j.end()) throw Error(quotedPath(projectPath) + ": not a Relievo project (no 'format' number)");
+    if (!fmt->is_number_integer()) throw Error(quotedPath(projectPath) + ": 'format' must be a whole number");
     // Compared in the JSON's own integer type: a number past int's range must not wrap to a
     // format this program knows (2^32 + 1 is not format 1).
     const bool newer = fmt->is_number_unsigned() ? fmt->get<std::uint64_t>() > std::uint64_t(projectFormat)
                                                  : fmt->get<std::int64_t>() > projectFormat;
     if (newer)
-        throw Error("'" + projectPath + "': written by a newer Relievo (project format " + fmt->dump() +
+        throw Error(quotedPath(projectPath) + ": written by a newer Relievo (project format " + fmt->dump() +
                     "; this version reads up to " + std::to_string(projectFormat) + ")");
-    if (fmt->get<std::int64_t>() < 1) throw Error("'" + projectPath + "': unknown project format " + fmt->dump());
+    if (fmt->get<std::int64_t>() < 1) throw Error(quotedPath(projectPath) + ": unknown project format " + fmt->dump());
 
     const fs::path base = fs::absolute(fs::path(projectPath)).parent_path();
     Reader in(j, projectPath);
@@ -211,15 +215,9 @@ Project projectFromJson(const std::string& text, const std::string& projectPath)
 }
 
 Project loadProjectFile(const std::string& path) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw Error("'" + path + "': file not found");
-    if (!fs::is_regular_file(path, ec)) throw Error("'" + path + "': is not a regular file");
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw Error("'" + path + "': cannot be read");
-    std::ostringstream s;
-    s << f.rdbuf();
-    if (s.str().empty()) throw Error("'" + path + "': file is empty");
-    return projectFromJson(s.str(), path);
+    // The input gate: a regular, readable, non-empty file of at most maxProjectBytes (a FIFO or
+    // a folder is refused before anything is opened).
+    return projectFromJson(readInputFile(path, maxProjectBytes, "project"), path);
 }
 
 void saveProjectFile(const Project& project, const std::string& path) {

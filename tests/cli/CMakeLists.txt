@@ -4,3 +4,8 @@ set_target_properties(tst_cli_errors PROPERTIES AUTOMOC ON)
 target_compile_definitions(tst_cli_errors PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
 # The suite runs the program, so building the suite must build the program too.
 add_dependencies(tst_cli_errors relievo-cli)
+# Inputs through the gate, the pixel budget, out-of-memory and all-or-nothing outputs (issue 9).
+relievo_add_test(tst_cli_io SOURCES tst_cli_io.cpp LIBS relievo_core)
+set_target_properties(tst_cli_io PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_cli_io PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
+add_dependencies(tst_cli_io relievo-cli)

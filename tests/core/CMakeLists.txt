@@ -20,3 +20,6 @@ set_target_properties(tst_colormap PROPERTIES AUTOMOC ON)
 # The parameter table against core/Limits.hpp, the project format and the scene keys.
 relievo_add_test(tst_parameters SOURCES tst_parameters.cpp LIBS relievo_core)
 set_target_properties(tst_parameters PROPERTIES AUTOMOC ON)
+# The input gate, all-or-nothing outputs, the pixel budget and light-set number checks (issue 9).
+relievo_add_test(tst_inputs SOURCES tst_inputs.cpp LIBS relievo_core)
+set_target_properties(tst_inputs PROPERTIES AUTOMOC ON)

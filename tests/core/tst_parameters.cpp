@@ -219,6 +219,7 @@ private slots:
         refuse(R"({"format": 18446744073709551615})", "newer Relievo (project format 18446744073709551615;");
         refuse(R"({"format": -4294967295})", "unknown project format -4294967295");
         refuse(R"({"format": 0})", "unknown project format 0");
+        refuse(R"({"format": 1, "camera": {"azimuth": 1E400}})", "not a valid project file (a number out of range)");
         refuse(R"({"format": 1, "steps": {"linear": 4294967306}})", "'steps.linear' must be between 1 and 1024");
         refuse(R"({"format": 1, "lighting": {"light_count": 18446744073709551615}})", "'lighting.light_count' must be between 1 and 4096");
         // A light count the studio once clamped to 1024 now reads as written.
