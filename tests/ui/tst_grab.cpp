@@ -6,6 +6,8 @@
 #include "core/relief/DemoScene.hpp"
 
 #include <QProcess>
+
+#include <sys/stat.h>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -75,6 +77,22 @@ private slots:
         // Ended by the failure itself (the old studio waited out its timeout, then said so).
         QVERIFY2(r.err.contains("giving up after the error above"), qPrintable(r.err));
         QVERIFY2(!r.err.contains("not ready within") && !r.err.contains("in time"), qPrintable(r.err));
+    }
+
+    // A named pipe where the light set should be: refused by the input gate before anything
+    // opens it (it used to block the load for ever), in the studio and in the CLI alike.
+    void fifoLightSetIsRefused() {
+        const QString fifo = tmp.filePath("lights.json");
+        QVERIFY(::mkfifo(fifo.toLocal8Bit().constData(), 0600) == 0);
+        Project p;
+        p.render.lighting = LightingMode::LightSet;
+        p.probe.lightSetPath = fifo.toStdString();
+        const QString file = tmp.filePath("fifo.relievo");
+        saveProjectFile(p, file.toStdString());
+        const Run r = grab(file, {"--grab-timeout", "3600"});
+        QVERIFY2(r.finished, "relievo --grab returned");
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains("lights.json") && r.err.contains("named pipe"), qPrintable(r.err));
     }
 
     void timeoutIsHonoured() {
