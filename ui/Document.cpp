@@ -49,6 +49,9 @@ void Document::edit(const QString& text, const std::function<void(Project&)>& ch
     Project after = project_;
     change(after);
     if (after == project_) return;  // defaulted ==: every field counts
+    // An edit that lands during a camera or light drag (a model load finishing) is its own
+    // step: the drag's step, pushed when the drag ends, must not undo it.
+    if (viewMoving_) change(viewStart_);
     undo_.push(new SnapshotCommand(this, text, project_, after, merge));
 }
 
@@ -98,6 +101,7 @@ void Document::reset(const Project& project, const QString& path) {
 void Document::setDerived(const std::function<void(Project&)>& change) {
     Project p = project_;
     change(p);
+    if (viewMoving_) change(viewStart_);  // not reverted by undoing a drag in progress
     applySnapshot(p);
 }
 

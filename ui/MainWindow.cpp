@@ -353,10 +353,18 @@ void MainWindow::grabWhenReadyAndQuit(const QString& path, int timeoutMs) {
         fprintf(stderr, "relievo: --grab: giving up after the error above\n");
         QCoreApplication::exit(1);
     });
+    // So does a frame that cannot be drawn (no GL 4.5, a shader or upload error).
+    connect(viewport_, &Viewport::renderError, this, [poll, finished](const QString& message) {
+        if (*finished) return;
+        *finished = true;
+        poll->stop();
+        fprintf(stderr, "relievo: --grab: %s\n", qPrintable(message));
+        QCoreApplication::exit(1);
+    });
     connect(poll, &QTimer::timeout, this, [this, path, poll, started, timeoutMs, finished] {
         if (*finished) return;
         const bool timedOut = started->elapsed() > timeoutMs;
-        if (!timedOut && (!modelReady() || jobs_->busy())) return;
+        if (!timedOut && (!modelReady() || jobs_->busy() || viewport_->glRenderer().isEmpty())) return;
         poll->stop();
         *finished = true;
         if (timedOut) {

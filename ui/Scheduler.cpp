@@ -50,6 +50,7 @@ Scheduler::Scheduler(Document* document, JobManager* jobs, QObject* parent) : QO
 }
 
 Scheduler::~Scheduler() {
+    blockSignals(true);  // the window is going: nobody is to be told
     cancelRequest();
     cancel(model_);
     cancel(normals_);
@@ -63,6 +64,16 @@ template <class K, class V> void Scheduler::cancel(Slot<K, V>& slot) {
     if (slot.job || slot.runningKey) ++slot.generation;  // whatever it still delivers is dropped
     slot.job = 0;
     slot.runningKey.reset();
+}
+
+template <class K, class V, class StartJob> void Scheduler::aim(Slot<K, V>& slot, const K& key, StartJob startJob) {
+    if (slot.failedKey && !(*slot.failedKey == key)) slot.failedKey.reset();
+    if (slot.settled(key)) {
+        if (slot.runningKey && !(*slot.runningKey == key)) cancel(slot);
+        return;
+    }
+    if (slot.runningKey == key) return;
+    startJob();
 }
 
 template <class K, class V, class Work, class Land>
@@ -95,10 +106,20 @@ void Scheduler::start(Slot<K, V>& slot, JobKind kind, const QString& name, const
         [this, &slot, current, key, kind](const QString& message) {
             if (!current()) return;
             slot.failedKey = key;  // not retried until the key changes
+            if (kind == JobKind::Environment) {
+                // Not the previous probe's lights nor its preview (freed after the views let go).
+                if (environment_.held) {
+                    auto old = std::exchange(environment_.held, nullptr);
+                    emit environmentChanged();
+                    retire(std::move(old));
+                }
+            }
             if (kind == JobKind::Environment || kind == JobKind::ProbePreview) {
-                // Not the previous probe's lights nor its preview.
-                if (environment_.held) retire(std::exchange(environment_.held, nullptr)), emit environmentChanged();
-                if (preview_.held) retire(std::exchange(preview_.held, nullptr)), emit probePreviewChanged();
+                if (preview_.held) {
+                    auto old = std::exchange(preview_.held, nullptr);
+                    emit probePreviewChanged();
+                    retire(std::move(old));
+                }
             }
             emit failed(message);
             update();
@@ -110,6 +131,15 @@ void Scheduler::start(Slot<K, V>& slot, JobKind kind, const QString& name, const
 
 void Scheduler::onDocumentChanged(const ChangeSet& changes) {
     if (changes.products.without(Product::View).empty()) return;  // a camera drag: nothing to build
+    if (changes.params.all()) {
+        // New or Open: the user asks for everything again, so earlier failures are retried
+        // (a file fixed meanwhile loads now).
+        clearFailure(model_);
+        clearFailure(normals_);
+        for (auto& c : cones_) clearFailure(c);
+        clearFailure(environment_);
+        clearFailure(preview_);
+    }
     if (changes.touches(Product::Model) && requested_ && !(*requested_ == doc_->project().model)) cancelRequest();
     update();
 }
@@ -119,15 +149,16 @@ void Scheduler::update() {
 
     // Model.
     const scene::ModelKey mk = scene::modelKey(p);
-    if (!model_.settled(mk) && model_.runningKey != mk)
+    aim(model_, mk, [&] {
         start(model_, JobKind::Model, tr("Load model"), mk, [mk](Progress& pr) { return makeModel(mk, pr); },
               [this] { emit modelChanged(); });
+    });
     const std::shared_ptr<const ModelProduct> model = model_.held && model_.held->key == mk ? model_.held : nullptr;
 
     // Normals (with the model, as the renderer's scene).
     const scene::NormalsKey nk = scene::normalsKey(p);
     if (!model) cancel(normals_);  // a job for another model's normals is of no use
-    else if (!normals_.settled(nk) && normals_.runningKey != nk)
+    else aim(normals_, nk, [&] {
         start(normals_, JobKind::Normals, tr("Compute normals"), nk,
               [model, nk](Progress& pr) {
                   auto s = std::make_shared<SceneProduct>();
@@ -139,6 +170,7 @@ void Scheduler::update() {
                   return std::shared_ptr<const SceneProduct>(std::move(s));
               },
               [this] { emit sceneChanged(); });
+    });
 
     updateCones(p, model);
 
@@ -147,8 +179,12 @@ void Scheduler::update() {
     if (!ek) {
         cancel(environment_);
         environment_.failedKey.reset();
-        if (environment_.held) retire(std::exchange(environment_.held, nullptr)), emit environmentChanged();
-    } else if (!environment_.settled(*ek) && environment_.runningKey != *ek) {
+        if (environment_.held) {
+            auto old = std::exchange(environment_.held, nullptr);
+            emit environmentChanged();
+            retire(std::move(old));
+        }
+    } else aim(environment_, *ek, [&] {
         const QString name = ek->lightSetPath.empty() ? tr("Median cut (%n light(s))", "", ek->lightCount) : tr("Light set");
         start(environment_, JobKind::Environment, name, *ek,
               [key = *ek](Progress& pr) {
@@ -162,7 +198,7 @@ void Scheduler::update() {
                   return std::shared_ptr<const EnvironmentProduct>(std::move(e));
               },
               [this] { emit environmentChanged(); });
-    }
+    });
 
     // Probe preview, from the environment of the current key.
     const std::optional<scene::ProbePreviewKey> pk = scene::probePreviewKey(p);
@@ -170,10 +206,14 @@ void Scheduler::update() {
     if (!pk) {
         cancel(preview_);
         preview_.failedKey.reset();
-        if (preview_.held) retire(std::exchange(preview_.held, nullptr)), emit probePreviewChanged();
+        if (preview_.held) {
+            auto old = std::exchange(preview_.held, nullptr);
+            emit probePreviewChanged();
+            retire(std::move(old));
+        }
     } else if (!environment) {
         cancel(preview_);  // the previous preview stays until the new environment has one
-    } else if (!preview_.settled(*pk) && preview_.runningKey != *pk) {
+    } else aim(preview_, *pk, [&] {
         start(preview_, JobKind::ProbePreview, tr("Probe preview"), *pk,
               [environment, key = *pk](Progress&) {
                   auto pr = std::make_shared<PreviewProduct>();
@@ -182,7 +222,7 @@ void Scheduler::update() {
                   return std::shared_ptr<const PreviewProduct>(std::move(pr));
               },
               [this] { emit probePreviewChanged(); });
-    }
+    });
 }
 
 void Scheduler::updateCones(const Project& p, const std::shared_ptr<const ModelProduct>& model) {
@@ -198,8 +238,8 @@ void Scheduler::updateCones(const Project& p, const std::shared_ptr<const ModelP
             cancel(slot);
             continue;
         }
-        if (slot.settled(*want) || slot.runningKey == *want) continue;
         const scene::ConeKey key = *want;
+        aim(slot, key, [&] {
         start(slot, i == 0 ? JobKind::RelaxedCones : JobKind::ConservativeCones,
               tr("Cone map (%1)").arg(QString::fromUtf8(coneKindName(key.kind))), key,
               [model, key](Progress& pr) {
@@ -218,6 +258,7 @@ void Scheduler::updateCones(const Project& p, const std::shared_ptr<const ModelP
                       });
                   emit conesChanged();
               });
+        });
     }
 }
 
@@ -235,10 +276,12 @@ std::shared_ptr<const ConeResult> Scheduler::cone(ConeKind kind) const {
 }
 
 void Scheduler::cancelRequest() {
+    const bool pending = requestJob_ != 0;
     if (requestJob_ && jobs_) jobs_->cancel(requestJob_);
     requestJob_ = 0;
     ++requestGeneration_;
     requested_.reset();
+    if (pending) emit requestEnded(false, true);  // exactly one end per request
 }
 
 void Scheduler::requestModel(const QString& text, const std::function<void(Project&)>& change) {
@@ -255,6 +298,7 @@ void Scheduler::requestModel(const QString& text, const std::function<void(Proje
     auto commit = [this, text, inputs] { doc_->edit(text, [&](Project& p) { p.model = inputs; }); };
     const scene::ModelKey key = scene::modelKey(candidate);
     if (model_.held && model_.held->key == key) {  // already loaded (the document moved away from it)
+        cancel(model_);                             // a load of the key being left must not land
         commit();
         emit requestEnded(true, false);
         return;
@@ -278,8 +322,9 @@ void Scheduler::requestModel(const QString& text, const std::function<void(Proje
             // It becomes the held model; the document's edit then asks for exactly it.
             cancel(model_);
             model_.failedKey.reset();
-            retire(std::exchange(model_.held, std::move(m)));
+            auto old = std::exchange(model_.held, std::move(m));
             emit modelChanged();
+            retire(std::move(old));
             commit();
             update();
             emit requestEnded(true, false);

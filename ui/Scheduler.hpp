@@ -113,6 +113,12 @@ private:
         bool settled(const K& k) const { return (held && held->key == k) || failedKey == k; }
     };
     template <class K, class V> void cancel(Slot<K, V>& slot);
+    // Heads `slot` for `key`: when it holds the key (or the key failed), a job still running
+    // for another key is cancelled (its result must not land over the held one); when the key
+    // runs already, nothing happens; otherwise `startJob` starts it. A failure is remembered
+    // only while the wanted key stays the same.
+    template <class K, class V, class StartJob> void aim(Slot<K, V>& slot, const K& key, StartJob startJob);
+    template <class K, class V> void clearFailure(Slot<K, V>& slot) { slot.failedKey.reset(); }
     template <class K, class V, class Work, class Land>
     void start(Slot<K, V>& slot, JobKind kind, const QString& name, const K& key, Work work, Land land);
 

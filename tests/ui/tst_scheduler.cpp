@@ -298,6 +298,42 @@ private slots:
         QCOMPARE(scheduler->model()->key.inputs.depthPath, file("depth2.png"));
     }
 
+    // Away from a held key and straight back: the job started for the key in between is
+    // cancelled, and its result never lands over the held one.
+    void backToAHeldKeyDropsTheJobInBetween() {
+        waitReady();
+        const double held = doc->project().render.depthScale;
+        std::vector<double> shown;
+        connect(scheduler.get(), &Scheduler::sceneChanged, this, [&] { shown.push_back(scheduler->scene()->key.depthScale); });
+        scheduler->clearStartedJobs();
+        doc->setParameter(Param::DepthScale, held + 0.005);  // starts a normals job
+        doc->setParameter(Param::DepthScale, held);          // back: that job is of no use
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({JobKind::Normals}));
+        waitReady();
+        QCOMPARE(scheduler->scene()->key.depthScale, held);
+        QVERIFY2(shown.empty(), "no scene of another depth scale was shown");
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({JobKind::Normals}));  // and nothing rebuilt
+    }
+
+    // A load that failed is retried when the user opens the project again (the file may have
+    // been fixed meanwhile), not remembered as failed for ever.
+    void failedLoadIsRetriedOnOpen() {
+        waitReady();
+        Project p;
+        p.model.demo = false;
+        p.model.depthPath = file("late.png");
+        QSignalSpy failed(scheduler.get(), &Scheduler::failed);
+        doc->reset(p, QString());
+        waitReady();
+        QCOMPARE(failed.count(), 1);
+        writeImage(file("late.png"), wavyDepth(64, 0.2, 0.1), {PixelFormat::UInt16, {}});
+        doc->reset(p, QString());
+        waitReady();
+        QCOMPARE(failed.count(), 1);
+        QVERIFY(scheduler->model());
+        QCOMPARE(scheduler->model()->key.inputs.depthPath, file("late.png"));
+    }
+
     // A 4096² depth map loads (decode, hash, normals, thumbnails) on the pool: the GUI thread's
     // 5 ms watchdog never sees a gap of 50 ms.
     void bigDepthMapNeverBlocksTheGuiThread() {
