@@ -48,6 +48,9 @@ if(RELIEVO_SANITIZE OR RELIEVO_BUILD_FUZZERS)
     list(APPEND RELIEVO_SANITIZERS -fsanitize=fuzzer-no-link)
   endif()
   add_compile_options(${RELIEVO_SANITIZERS})
+  # Tests that cannot run under a sanitizer (an address-space limit leaves no room for its
+  # shadow memory) say so with QSKIP and this reason.
+  add_compile_definitions(RELIEVO_SANITIZED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

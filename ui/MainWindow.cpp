@@ -342,7 +342,7 @@ void MainWindow::setBatchMode(bool on) {
 void MainWindow::grabWhenReadyAndQuit(const QString& path, int timeoutMs) {
     setBatchMode(true);
     auto* poll = new QTimer(this);
-    auto* started = new QElapsedTimer;
+    auto started = std::make_shared<QElapsedTimer>();
     started->start();
     auto finished = std::make_shared<bool>(false);
     // A failed load or job ends the run at once: the picture would not show the project.

@@ -12,6 +12,9 @@ namespace relievo::cli {
 std::size_t lastFailedAllocation() { return failedBytes.load(); }
 }  // namespace relievo::cli
 
+// Under AddressSanitizer the sanitizer's own allocator must pair every new with its delete:
+// no replacement there (an exhausted allocation aborts with ASan's report instead).
+#if !defined(__SANITIZE_ADDRESS__)
 // The replaceable global allocation function ([new.delete.single]), as the standard library's
 // own: malloc, the new-handler loop, std::bad_alloc. The array and nothrow forms call this one;
 // the default operator delete (free) matches it.
@@ -27,3 +30,4 @@ void* operator new(std::size_t bytes) {
         handler();
     }
 }
+#endif  // !__SANITIZE_ADDRESS__

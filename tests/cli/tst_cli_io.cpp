@@ -311,6 +311,10 @@ private slots:
     // Finding 5: out of memory after loading was a bare "std::bad_alloc". Under a 1 GiB address
     // space a 16x16 depth map works and an 8192x8192 one (within the pixel budget) does not.
     void outOfMemoryNamesTheFile() {
+#ifdef RELIEVO_SANITIZED
+        QSKIP("AddressSanitizer needs terabytes of address space for its shadow memory: an address-space "
+              "limit, which this test sets to run out of memory, stops it at start-up (the Release suite runs it)");
+#endif
         const QString dir = freshDir();
         const QString small = dir + "/small.png", big = dir + "/big.png";
         writeImage(small.toStdString(), noiseImage(16, 16, 2), {PixelFormat::UInt8, {}});
