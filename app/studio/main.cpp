@@ -2,6 +2,7 @@
 //   relievo [PROJECT.relievo]         opens a project (none: the demo scene)
 //   relievo --grab OUT.png [PROJECT]  shows the window, renders one refined frame, saves a
 //                                     screenshot of the whole window and exits
+#include "core/image/ImageIO.hpp"
 #include "ui/MainWindow.hpp"
 
 #include <QApplication>
@@ -38,13 +39,31 @@ int main(int argc, char** argv) {
     QCommandLineOption grab("grab", "Save a screenshot of the window once a refined frame is shown, then exit.", "OUT.png");
     QCommandLineOption grabTimeout("grab-timeout", "With --grab: give up (exit 1) after this many seconds (default 120).",
                                    "SECONDS", "120");
+    QCommandLineOption maxPixels("max-pixels",
+                                 QString("Largest image to load, in pixels (default %1, at most %2).")
+                                     .arg(relievo::defaultMaxImagePixels)
+                                     .arg(relievo::largestMaxImagePixels),
+                                 "N");
     QCommandLineOption resetLayout("reset-layout", "Start with the default panel layout.");
     parser.addOption(grab);
     parser.addOption(grabTimeout);
+    parser.addOption(maxPixels);
     parser.addOption(resetLayout);
     parser.addPositionalArgument("project", "A .relievo project to open.", "[PROJECT]");
     parser.process(app);
 
+    // The pixel budget (docs/LIMITS.md): refusals tell how to raise it.
+    relievo::setPixelBudget(relievo::defaultMaxImagePixels, "raise it with relievo --max-pixels N");
+    if (parser.isSet(maxPixels)) {
+        bool ok = false;
+        const qulonglong n = parser.value(maxPixels).toULongLong(&ok);
+        if (!ok || n < 1 || n > relievo::largestMaxImagePixels) {
+            fprintf(stderr, "relievo: --max-pixels: expected a whole number from 1 to %llu, got '%s'\n",
+                    static_cast<unsigned long long>(relievo::largestMaxImagePixels), qPrintable(parser.value(maxPixels)));
+            return 2;
+        }
+        relievo::setPixelBudget(n, "raise it with a larger relievo --max-pixels");
+    }
     relievo::ui::MainWindow window;
     if (parser.isSet(resetLayout) || parser.isSet(grab)) window.resetLayout();
     const QStringList args = parser.positionalArguments();

@@ -114,6 +114,23 @@ private slots:
         QVERIFY(bad.err.contains("--grab-timeout"));
     }
 
+    // The pixel budget holds in the studio too, and says how to raise it; raised, the map loads.
+    void pixelBudgetIsAStudioOption() {
+        Project p;
+        p.model.demo = false;
+        p.model.depthPath = demoFiles().toStdString();  // 64 x 64
+        const QString file = tmp.filePath("budget.relievo");
+        saveProjectFile(p, file.toStdString());
+        const Run refused = grab(file, {"--max-pixels", "1000"});
+        QVERIFY(refused.finished);
+        QCOMPARE(refused.exitCode, 1);
+        QVERIFY2(refused.err.contains("pixel budget of 1000") && refused.err.contains("relievo --max-pixels"),
+                 qPrintable(refused.err));
+        const Run loaded = grab(file, {"--max-pixels", "4096"});
+        QVERIFY2(loaded.exitCode == 0, qPrintable(loaded.err));
+        QCOMPARE(grab(file, {"--max-pixels", "lots"}).exitCode, 2);
+    }
+
     void goodProjectIsGrabbed() {
         Project p;
         p.model.demo = false;
