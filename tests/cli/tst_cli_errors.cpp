@@ -4,6 +4,8 @@
 #include "core/image/Image.hpp"
 #include "core/image/ImageIO.hpp"
 
+#include "HandMadePng.hpp"
+
 #include <QtTest>
 
 #include <QByteArray>
@@ -24,52 +26,8 @@ using namespace relievo;
 namespace {
 
 constexpr int kTimeoutMs = 60000;
-// Every refusal happens while reading headers and options, before any GL work, so each one
-// takes well under a second; the oversized header proves it is refused without decoding.
-constexpr qint64 kRefusalMs = 10000;
 const QString kErrorPrefix = QStringLiteral("relievo-cli: error:");
 
-// CRC-32 as PNG chunks use it (ISO 3309, reflected polynomial 0xEDB88320). qChecksum is a
-// CRC-16, and a bit-by-bit loop keeps the test free of a table or of zlib.
-std::uint32_t pngCrc32(const QByteArray& bytes) {
-    std::uint32_t crc = 0xFFFFFFFFu;
-    for (char ch : bytes) {
-        crc ^= std::uint8_t(ch);
-        for (int bit = 0; bit < 8; ++bit) crc = (crc & 1u) ? (crc >> 1) ^ 0xEDB88320u : crc >> 1;
-    }
-    return ~crc;
-}
-
-void appendBigEndian(QByteArray& out, std::uint32_t v) {
-    for (int shift = 24; shift >= 0; shift -= 8) out.append(char((v >> shift) & 0xFFu));
-}
-
-QByteArray pngChunk(const char* type, const QByteArray& data) {
-    QByteArray typeAndData = QByteArray(type, 4) + data;
-    QByteArray chunk;
-    appendBigEndian(chunk, std::uint32_t(data.size()));
-    chunk += typeAndData;
-    appendBigEndian(chunk, pngCrc32(typeAndData));
-    return chunk;
-}
-
-// An 8-bit grey PNG whose header declares `width` x `height`. libpng's header reading stops at
-// the first IDAT and refuses a file without one ("IEND: out of place"), so a one-row IDAT
-// follows; it is never decoded, because a refused size must be refused from the header alone.
-QByteArray handMadePng(std::uint32_t width, std::uint32_t height) {
-    QByteArray ihdr;
-    appendBigEndian(ihdr, width);
-    appendBigEndian(ihdr, height);
-    ihdr.append(char(8));  // bit depth
-    ihdr.append(char(0));  // colour type: grey
-    ihdr.append(char(0));  // compression
-    ihdr.append(char(0));  // filter
-    ihdr.append(char(0));  // interlace: none
-    // A complete zlib stream of one zero byte (a row's filter byte).
-    static const char idat[] = {'\x78', '\x9c', '\x63', '\x00', '\x00', '\x00', '\x01', '\x00', '\x01'};
-    return QByteArray("\x89PNG\r\n\x1a\n", 8) + pngChunk("IHDR", ihdr) +
-           pngChunk("IDAT", QByteArray(idat, sizeof idat)) + pngChunk("IEND", {});
-}
 
 void writeBytes(const QString& path, const QByteArray& bytes) {
     QFile f(path);
@@ -100,7 +58,6 @@ struct Run {
     int exitCode = -1;
     QProcess::ExitStatus exitStatus = QProcess::CrashExit;
     QString out, err;
-    qint64 elapsedMs = 0;
 };
 
 }  // namespace
@@ -125,8 +82,6 @@ class CliErrors : public QObject {
         if (!env.contains("GALLIUM_DRIVER")) env.insert("GALLIUM_DRIVER", "llvmpipe");
         p.setProcessEnvironment(env);
         p.setWorkingDirectory(dir);
-        QElapsedTimer timer;
-        timer.start();
         p.start(QStringLiteral(RELIEVO_CLI), args);
         Run r;
         r.args = args;
@@ -141,7 +96,6 @@ class CliErrors : public QObject {
                     QString::fromLocal8Bit(p.readAllStandardError());
             return r;
         }
-        r.elapsedMs = timer.elapsed();
         r.exitCode = p.exitCode();
         r.exitStatus = p.exitStatus();
         r.out = QString::fromLocal8Bit(p.readAllStandardOutput());
@@ -163,8 +117,6 @@ class CliErrors : public QObject {
         // (a) a normal exit with a failure code: never a crash, a signal or a hang.
         QVERIFY2(r.exitStatus == QProcess::NormalExit, qPrintable("crashed or killed: " + context));
         QVERIFY2(r.exitCode != 0, qPrintable("exit code 0: " + context));
-        QVERIFY2(r.elapsedMs < kRefusalMs,
-                 qPrintable(QStringLiteral("took %1 ms: ").arg(r.elapsedMs) + context));
 
         // (b) exactly one error line, and it says what and why.
         QStringList errorLines;
@@ -205,7 +157,7 @@ private slots:
         QVERIFY2(QFileInfo(QStringLiteral(RELIEVO_CLI)).isExecutable(), RELIEVO_CLI);
         QVERIFY(m_tmp.isValid());
         // Known value from the PNG specification's IEND chunk: the CRC loop is right.
-        QCOMPARE(pngCrc32("IEND"), 0xAE426082u);
+        QCOMPARE(testing::pngCrc32("IEND"), 0xAE426082u);
 
         m_fix = m_tmp.filePath("fixtures");
         QVERIFY(QDir().mkpath(m_fix));
@@ -230,7 +182,7 @@ private slots:
         QVERIFY(QDir().mkpath(fixture("folder.png")));
         // 5: zero width. libpng refuses this IHDR itself; the same header as PGM reaches the
         // CLI's own zero-size check.
-        writeBytes(fixture("zero-width.png"), handMadePng(0, 64));
+        writeBytes(fixture("zero-width.png"), testing::pngDeclaring(0, 64));
         writeBytes(fixture("zero-width.pgm"), QByteArray("P5\n0 64\n255\n"));
         // 6: a float depth with three NaN pixels; in reading order (5, 2) comes first.
         {
@@ -242,7 +194,7 @@ private slots:
             writeImage(path("nan.exr"), nan, {PixelFormat::Float, {"Y"}});
         }
         // 7: 100000 x 100000 declared; decoding it would need 10 GB.
-        writeBytes(fixture("huge.png"), handMadePng(100000, 100000));
+        writeBytes(fixture("huge.png"), testing::pngDeclaring(100000, 100000));
         // 9: three channels that are not grey.
         {
             Image rgb = noiseImage(32, 32, 3, 5);

@@ -9,6 +9,8 @@
 #include "core/image/Image.hpp"
 #include "core/image/ImageIO.hpp"
 
+#include "HandMadePng.hpp"
+
 #include <QtTest>
 
 #include <QByteArray>
@@ -37,40 +39,6 @@ QString cliPath() {
     return other.isEmpty() ? QStringLiteral(RELIEVO_CLI) : QString::fromLocal8Bit(other);
 }
 
-// CRC-32 of PNG chunks, bit by bit (checked against IEND's known CRC in initTestCase).
-std::uint32_t pngCrc32(const QByteArray& bytes) {
-    std::uint32_t crc = 0xFFFFFFFFu;
-    for (char ch : bytes) {
-        crc ^= std::uint8_t(ch);
-        for (int bit = 0; bit < 8; ++bit) crc = (crc & 1u) ? (crc >> 1) ^ 0xEDB88320u : crc >> 1;
-    }
-    return ~crc;
-}
-
-void appendBigEndian(QByteArray& out, std::uint32_t v) {
-    for (int shift = 24; shift >= 0; shift -= 8) out.append(char((v >> shift) & 0xFFu));
-}
-
-QByteArray pngChunk(const char* type, const QByteArray& data) {
-    const QByteArray typeAndData = QByteArray(type, 4) + data;
-    QByteArray chunk;
-    appendBigEndian(chunk, std::uint32_t(data.size()));
-    chunk += typeAndData;
-    appendBigEndian(chunk, pngCrc32(typeAndData));
-    return chunk;
-}
-
-// An 8-bit grey PNG whose IHDR declares width x height, with one row of image data: a file of
-// a few dozen bytes whose decoding would need width x height x 4 bytes.
-QByteArray pngDeclaring(std::uint32_t width, std::uint32_t height) {
-    QByteArray ihdr;
-    appendBigEndian(ihdr, width);
-    appendBigEndian(ihdr, height);
-    ihdr.append(char(8)).append(char(0)).append(char(0)).append(char(0)).append(char(0));
-    static const char idat[] = {'\x78', '\x9c', '\x63', '\x00', '\x00', '\x00', '\x01', '\x00', '\x01'};
-    return QByteArray("\x89PNG\r\n\x1a\n", 8) + pngChunk("IHDR", ihdr) + pngChunk("IDAT", QByteArray(idat, sizeof idat)) +
-           pngChunk("IEND", {});
-}
 
 Image noiseImage(int width, int height, unsigned seed) {
     Image img(width, height, 1);
@@ -196,7 +164,7 @@ private slots:
     void initTestCase() {
         QVERIFY2(QFileInfo(cliPath()).isExecutable(), qPrintable(cliPath()));
         QVERIFY(m_tmp.isValid());
-        QCOMPARE(pngCrc32("IEND"), 0xAE426082u);
+        QCOMPARE(testing::pngCrc32("IEND"), 0xAE426082u);
     }
 
     // Finding 1: an EXR light set with one infinite direction was accepted and rendered NaN.
@@ -297,7 +265,7 @@ private slots:
     void pixelBudgetCheckedFromTheHeader() {
         const QString dir = freshDir();
         const QString huge = dir + "/huge.png";
-        writeBytes(huge, pngDeclaring(16384, 16384));
+        writeBytes(huge, testing::pngDeclaring(16384, 16384));
         QVERIFY(QFileInfo(huge).size() < 200);
         const Run r = runCli({"normals", "--depth", huge, "-o", dir + "/n.png"}, dir);
         checkRefusal(r, {huge, "16384x16384", "pixel budget", "67108864", "--max-pixels"});
