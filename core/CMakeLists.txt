@@ -1,6 +1,6 @@
 # The algorithms, free of Qt and GL, one folder per domain (see docs/ARCHITECTURE.md).
 add_library(relievo_core STATIC
-  image/Albedo.cpp image/AtomicFile.cpp image/ColorMap.cpp image/DepthMap.cpp image/ImageIO.cpp image/NormalMap.cpp image/PngCheck.cpp
+  image/Albedo.cpp image/AtomicFile.cpp image/ColorMap.cpp image/DepthMap.cpp image/ImageIO.cpp image/NormalMap.cpp image/PngCheck.cpp image/ExrCheck.cpp
   relief/DemoScene.cpp relief/HeightField.cpp relief/HitAccuracy.cpp relief/Method.cpp relief/ReliefInputs.cpp
   relief/ReliefSearch.cpp
   cones/ConeMap.cpp cones/ConeMapFile.cpp

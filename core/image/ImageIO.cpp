@@ -3,6 +3,7 @@
 #include "core/Error.hpp"
 #include "core/io/InputFile.hpp"
 #include "core/io/OutputSet.hpp"
+#include "core/image/ExrCheck.hpp"
 #include "core/image/PngCheck.hpp"
 
 #include <OpenImageIO/filesystem.h>
@@ -54,11 +55,36 @@ std::uint64_t fileBytes(const std::string& path) {
     return ec ? 0 : std::uint64_t(n);
 }
 
+void checkSize(const ImageInfo& info, const ImageLimits& limits);
+std::string dims(const ImageInfo& info);
+
+// OpenEXR allocates its buffers while opening, from the header's sizes: those sizes are held to
+// the limits first (core/image/ExrCheck.hpp). Tiles may be larger than a small image, up to
+// 1024 pixels a side, but never larger than both that and the image.
+void checkExrHeaders(const std::string& path, const ImageLimits& limits) {
+    constexpr std::int64_t kLargestSmallTile = 1024;
+    for (const ExrPartHeader& part : readExrHeaders(path)) {
+        if (part.deep) throw Error(quoted(path) + ": deep (several samples a pixel) OpenEXR images are not supported");
+        ImageInfo info;
+        info.path = path;
+        info.width = int(std::min<std::int64_t>(part.width, 0x7fffffff));
+        info.height = int(std::min<std::int64_t>(part.height, 0x7fffffff));
+        info.channels = part.channels;
+        checkSize(info, limits);
+        if (part.tiled && (part.tileWidth > std::max(part.width, kLargestSmallTile) ||
+                           part.tileHeight > std::max(part.height, kLargestSmallTile)))
+            throw Error(quoted(path) + ": damaged OpenEXR header (tiles of " + std::to_string(part.tileWidth) + "x" +
+                        std::to_string(part.tileHeight) + " pixels in a " + dims(info) + " image)");
+    }
+}
+
 // The gate, then (for PNG) the chunk layout, so that damage is reported here and not by libpng
-// on stderr (core/image/PngCheck.hpp). `wholeFile`: every chunk, for a read of the pixels.
+// on stderr (core/image/PngCheck.hpp), and (for OpenEXR) the header's declared sizes.
+// `wholeFile`: every PNG chunk, for a read of the pixels.
 void checkReadable(const std::string& path, const ImageLimits& limits, bool wholeFile) {
     checkInputFile(path, maxImageFileBytes(limits), "image");
     if (hasPngSignature(path)) checkPngStructure(path, wholeFile);
+    else if (hasExrMagic(path)) checkExrHeaders(path, limits);
 }
 
 ImageInfo infoFromSpec(const std::string& path, const OIIO::ImageSpec& spec, const char* format) {

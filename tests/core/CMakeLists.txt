@@ -21,5 +21,5 @@ set_target_properties(tst_colormap PROPERTIES AUTOMOC ON)
 relievo_add_test(tst_parameters SOURCES tst_parameters.cpp LIBS relievo_core)
 set_target_properties(tst_parameters PROPERTIES AUTOMOC ON)
 # The input gate, all-or-nothing outputs, the pixel budget and light-set number checks (issue 9).
-relievo_add_test(tst_inputs SOURCES tst_inputs.cpp LIBS relievo_core)
+relievo_add_test(tst_inputs SOURCES tst_inputs.cpp LIBS relievo_core PkgConfig::OIIO)
 set_target_properties(tst_inputs PROPERTIES AUTOMOC ON)

@@ -7,12 +7,15 @@
 #include "core/io/OutputSet.hpp"
 #include "core/lighting/LightSet.hpp"
 
+#include <OpenImageIO/imageio.h>
+
 #include <QtTest>
 
 #include <QDir>
 #include <QFile>
 #include <QTemporaryDir>
 
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <string>
@@ -42,6 +45,44 @@ void writeText(const std::string& path, const std::string& text) {
 std::string readText(const std::string& path) {
     QFile f(QString::fromStdString(path));
     return f.open(QIODevice::ReadOnly) ? f.readAll().toStdString() : std::string("<missing>");
+}
+
+// A 16x16 RGB half-float EXR, tiled 64x64 when `tiled`, written by OpenImageIO itself.
+void writeSmallExr(const std::string& path, bool tiled) {
+    OIIO::ImageSpec spec(16, 16, 3, OIIO::TypeDesc::HALF);
+    if (tiled) {
+        spec.tile_width = 64;
+        spec.tile_height = 64;
+    }
+    auto out = OIIO::ImageOutput::create(path);
+    QVERIFY(out && out->open(path, spec));
+    std::vector<float> pixels(16 * 16 * 3, 0.25f);
+    QVERIFY(out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()));
+    QVERIFY(out->close());
+}
+
+QByteArray readBytes(const std::string& path) {
+    QFile f(QString::fromStdString(path));
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+void writeBytes(const std::string& path, const QByteArray& bytes) {
+    QFile f(QString::fromStdString(path));
+    QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    f.write(bytes);
+}
+
+// Overwrites the value of attribute `name` (whose type is `type`) at `at` bytes into it.
+QByteArray patchAttribute(QByteArray bytes, const char* name, const char* type, int at, std::initializer_list<qint32> values) {
+    const QByteArray key = QByteArray(name) + '\0' + QByteArray(type) + '\0';
+    const qsizetype i = bytes.indexOf(key);
+    if (i < 0) return {};
+    qsizetype p = i + key.size() + 4 + at;
+    for (qint32 v : values) {
+        for (int b = 0; b < 4; ++b) bytes[p + b] = char((quint32(v) >> (8 * b)) & 0xffu);
+        p += 4;
+    }
+    return bytes;
 }
 
 QStringList hiddenFiles(const QString& dir) { return QDir(dir).entryList(QDir::Files | QDir::Hidden | QDir::System); }
@@ -138,6 +179,52 @@ private slots:
         limits.maxPixels = 96;
         QCOMPARE(probeImage(wide, limits).channels, 6);
         QCOMPARE(pixelBudget(), defaultMaxImagePixels);
+    }
+
+    // A damaged header declares buffer sizes that OpenEXR would allocate (and clear) while opening
+    // the file: they are held to the limits first (the fuzzer's finding: 60000x60000 tiles).
+    void exrHeaderSizesAreCheckedBeforeOpening() {
+        QTemporaryDir dir;
+        const std::string good = dir.filePath("good.exr").toStdString();
+        writeSmallExr(good, true);
+        QCOMPARE(readImage(good).width, 16);
+        const QByteArray bytes = readBytes(good);
+        const std::string bad = dir.filePath("bad.exr").toStdString();
+        auto refusal = [&](const QByteArray& damaged) {
+            writeBytes(bad, damaged);
+            return errorFrom([&] { probeImage(bad); });
+        };
+        std::string e = refusal(patchAttribute(bytes, "tiles", "tiledesc", 0, {60000, 60000}));
+        QVERIFY2(contains(e, "'" + bad + "': damaged OpenEXR header (tiles of 60000x60000 pixels in a 16x16 image)"), e.c_str());
+        // Tiles larger than a small image are fine up to 1024 a side.
+        writeBytes(bad, patchAttribute(bytes, "tiles", "tiledesc", 0, {1024, 1024}));
+        QCOMPARE(probeImage(bad).width, 16);
+        e = refusal(patchAttribute(bytes, "tiles", "tiledesc", 0, {0, 64}));
+        QVERIFY2(contains(e, "tiles of 0x64 pixels"), e.c_str());
+        e = refusal(patchAttribute(bytes, "dataWindow", "box2i", 0, {0, 0, 1 << 30, 15}));
+        QVERIFY2(contains(e, "'" + bad + "': image is 1073741825x16") && contains(e, "over the size limit"), e.c_str());
+        e = refusal(patchAttribute(bytes, "dataWindow", "box2i", 0, {0, 0, 9999, 9999}));
+        QVERIFY2(contains(e, "over the pixel budget"), e.c_str());
+        e = refusal(patchAttribute(bytes, "dataWindow", "box2i", 0, {5, 0, 4, 15}));
+        QVERIFY2(contains(e, "data window (5,0)-(4,15) is empty"), e.c_str());
+        // An attribute that declares more bytes than the file has.
+        e = refusal(patchAttribute(bytes, "compression", "compression", -4, {1 << 30}));
+        QVERIFY2(contains(e, "attribute 'compression' (1073741824 bytes) runs past the end of the file"), e.c_str());
+        // A channel sampled every 0 pixels; the header cut short.
+        const qsizetype channels = bytes.indexOf(QByteArray("channels\0chlist\0", 16));
+        QVERIFY(channels > 0);
+        QByteArray zeroSampling = bytes;
+        const qsizetype firstChannel = channels + 16 + 4;  // after the size
+        const qsizetype sampling = firstChannel + 2 + 4 + 4;  // "B\0", pixel type, pLinear + reserved
+        std::memset(zeroSampling.data() + sampling, 0, 4);
+        e = refusal(zeroSampling);
+        QVERIFY2(contains(e, "channel 0 has sampling 0x1"), e.c_str());
+        e = refusal(bytes.left(channels + 10));
+        QVERIFY2(contains(e, "damaged or truncated OpenEXR header") && contains(e, "runs past the end of the file"), e.c_str());
+        // Scan-line files pass the same check.
+        const std::string lines = dir.filePath("lines.exr").toStdString();
+        writeSmallExr(lines, false);
+        QCOMPARE(readImage(lines).channels, 3);
     }
 
     void outputSetIsAllOrNothing() {
