@@ -3,3 +3,7 @@ target_link_libraries(relievo-bench-core PRIVATE relievo_core benchmark::benchma
 
 add_executable(relievo-bench-conemap bench_conemap.cpp)
 target_link_libraries(relievo-bench-conemap PRIVATE relievo_core benchmark::benchmark relievo_warnings)
+
+# Progressive frames (issue 10): time to the first picture, slice lengths, time to complete.
+add_executable(relievo-bench-progressive bench_progressive.cpp)
+target_link_libraries(relievo-bench-progressive PRIVATE relievo_headless benchmark::benchmark relievo_warnings)

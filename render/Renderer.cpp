@@ -10,12 +10,19 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <tuple>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/matrix.hpp>
 #include <utility>
+#include <vector>
 
 namespace relievo::render {
 
@@ -36,6 +43,44 @@ void worldToProbeColumns(const RenderSettings& s, float m[12]) {
 template <std::size_t N>
 void copyVec(float (&dst)[N], const float* src) {
     std::copy(src, src + N, dst);
+}
+
+// Plain uniforms beside the frame block (explicit locations, set per pass): the light range of
+// relief.frag and the radiance scale of tonemap.frag.
+constexpr GLint lightFirstLocation = 1, lightEndLocation = 2;
+constexpr GLint radianceScaleLocation = 0;
+
+std::string progressiveDefines() {
+    return "#define LIGHT_FIRST_LOCATION " + std::to_string(lightFirstLocation) + "\n#define LIGHT_END_LOCATION " +
+           std::to_string(lightEndLocation) + "\n#define RADIANCE_SCALE_LOCATION " + std::to_string(radianceScaleLocation) +
+           "\n";
+}
+
+// --- The progressive frames' cost model (ARCHITECTURE.md, "Progressive frames") ---
+// Work is counted in units per pixel: the view ray is 1, each light of a light set 1 with shadows
+// (a shadow search costs about what the view ray does) or 0.1 without.
+constexpr double shadowlessLightUnits = 0.1;
+// Before anything is measured: llvmpipe on a busy 2-core VM (100-500 ns per pixel per shadowed
+// light). A faster GPU is measured within the first chunks.
+constexpr double priorNanosecondsPerUnit = 300.0;
+constexpr double previewBudgetMs = 20.0;  // the preview after a change, at most
+constexpr double minPreviewScale = 0.25;
+// Tiles are bands across the picture, at least this many rows (multiples of it): llvmpipe bins
+// the screen in 64-pixel squares, one thread each, so a band keeps every thread busy where a
+// small square would leave all but one idle.
+constexpr int bandRows = 8;
+constexpr int minBandSegment = 128;  // a band split across, where even bandRows full rows are too many
+constexpr int maxBatchLights = 64;  // the display copy is refreshed at least every 64 lights
+
+// The light set's order in a progressive frame: the strongest first (a sun is in the first
+// batch), without the lights below the horizon (relief.frag skips them: they add nothing).
+struct ProgressiveLight {
+    float data[8];  // as the light buffer: direction, power
+    double power;   // r + g + b
+};
+
+double lightUnits(const RenderSettings& s) {
+    return s.shadows && methodSearches(s.method) ? 1.0 : shadowlessLightUnits;
 }
 
 }  // namespace
@@ -71,6 +116,45 @@ struct Renderer::Impl {
     SH9 sh;
     GlTexture envTex;
     Rect lastDisplay;  // where the last frame was drawn
+
+    // --- Progressive frames ---
+    // What a progressive picture depends on; a different key starts it afresh.
+    struct ProgressiveKey {
+        RenderSettings settings;  // exposure, tone curve and background zeroed: the display pass applies them
+        int width = 0, height = 0;
+        std::uint64_t content = 0;       // contentGeneration
+        std::array<GLuint, 5> textures{};  // the scene's textures: a guard beside restartProgressive()
+        bool operator==(const ProgressiveKey&) const = default;
+    };
+    enum class Showing { Nothing, Preview, Sum };
+    struct ProgressiveView {
+        std::optional<ProgressiveKey> key;
+        RenderSettings settings;  // of the picture (method etc.)
+        GlFramebuffer workFbo, previewFbo;
+        GlTexture work, shown, preview;  // work: the sum so far; shown: its copy after the last whole batch
+        int w = 0, h = 0, pw = 0, ph = 0;
+        Showing showing = Showing::Nothing;
+        double previewScale = 1.0;
+        bool lightSet = false;
+        int lightsTotal = 0, lightsSkipped = 0, lightsDrawable = 0;
+        double totalPower = 0.0, shownPower = 0.0, batchPower = 0.0;
+        int shownLights = 0;  // drawable lights summed in `shown`
+        // The batch being drawn: lights [batchFirst, batchEnd) of the ordered set over a grid of tiles.
+        int batchIndex = 0, batchFirst = 0, batchEnd = 0;
+        int tileW = 0, tileH = 0, tilesX = 0, tilesY = 0, nextTile = 0;
+        bool batchPlanned = false;
+        bool complete = false;
+        double pictureMs = 0.0;
+    };
+    std::array<ProgressiveView, 2> progressive;
+    std::uint64_t contentGeneration = 1;
+    double nsPerUnit = priorNanosecondsPerUnit;
+    // The ordered light set (ProgressiveLight), for the generation and placement it was made for.
+    GlBuffer orderedLightBuffer;
+    std::vector<double> orderedPower;
+    int orderedSkipped = 0;
+    std::optional<std::tuple<std::uint64_t, bool, double>> orderedFor;
+    std::uint64_t lightsGeneration = 0;
 
     const GladGLContext& gl() const { return context->gl; }
 
@@ -111,7 +195,7 @@ struct Renderer::Impl {
         if (it != programs.end()) return it->second.get();
         const std::string header = programHeader(m);
         const std::string vs = header + shaderSource("plane.vert");
-        const std::string fs = header + shaderSource("relief_search.glsl") + shaderSource("relief.frag");
+        const std::string fs = header + progressiveDefines() + shaderSource("relief_search.glsl") + shaderSource("relief.frag");
         return programs.emplace(m, link(vs, fs, std::string(methodName(m)))).first->second.get();
     }
 
@@ -177,6 +261,10 @@ struct Renderer::Impl {
     // Deletes every GL object (when the context is current) and forgets the scene's textures.
     void releaseAll() {
         releaseFramebuffer();
+        for (ProgressiveView& v : progressive) v = ProgressiveView{};
+        orderedLightBuffer.reset();
+        orderedFor.reset();
+        ++contentGeneration;
         programs.clear();
         tonemapProgram.reset();
         for (GlTexture* t : {&depthTex, &normalTex, &colorTex, &coneTex[0], &coneTex[1], &envTex}) t->reset();
@@ -253,7 +341,10 @@ struct Renderer::Impl {
         copyVec(b.lightColor, glm::value_ptr(s.light.color));
         b.depthScale = float(s.depthScale);
         copyVec(b.background, glm::value_ptr(s.background));
-        b.shadowEpsilon = float(s.shadowEpsilon >= 0 ? s.shadowEpsilon : shadowEpsilon(s.method, s.steps));
+        // Adaptive steps never go below the smaller of the two counts: its resolution sizes ε.
+        StepCounts coarsest = s.steps;
+        if (s.adaptiveSteps) coarsest.linear = std::max(1, std::min(s.steps.linear, s.grazingLinearSteps));
+        b.shadowEpsilon = float(s.shadowEpsilon >= 0 ? s.shadowEpsilon : shadowEpsilon(s.method, coarsest));
         b.offset[0] = float(rect.x);
         b.offset[1] = float(rect.y);
         b.size[0] = float(rect.width);
@@ -277,10 +368,22 @@ struct Renderer::Impl {
         b.shadows = s.shadows;
         b.hasColor = hasColor;
         b.envBackground = s.environmentBackground && envTex;
+        b.grazingLinearSteps = s.adaptiveSteps ? std::max(1, s.grazingLinearSteps) : 0;
+        b.filtering = s.filtering;
         return b;
     }
 
     void uploadFrameParameters(const FrameBlock& b) {
+        // Filtering on: trilinear over the mip chains; off: bilinear on level 0. Sampler state
+        // changes only when the setting does. (No anisotropy: these samplers also serve the depth
+        // search, and Mesa's llvmpipe applies its anisotropic filter to explicit-LOD and magnified
+        // lookups too, which would move level 0's surface; see ALGORITHMS.md §3.10.)
+        GLint minFilter = 0;
+        gl().GetSamplerParameteriv(samplerClamp.get(), GL_TEXTURE_MIN_FILTER, &minFilter);
+        const GLint wanted = b.filtering ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR;
+        if (minFilter != wanted)
+            for (const GlSampler* sampler : {&samplerClamp, &samplerRepeat})
+                gl().SamplerParameteri(sampler->get(), GL_TEXTURE_MIN_FILTER, wanted);
         const GlBuffer& buffer = frameBlocks[std::size_t(nextFrameBlock)];
         nextFrameBlock = (nextFrameBlock + 1) % int(frameBlocks.size());
         gl().NamedBufferSubData(buffer.get(), 0, sizeof b, &b);
@@ -289,12 +392,18 @@ struct Renderer::Impl {
 
     // The relief into the HDR target: colour (alpha = coverage), or with `hits` the rays, hits
     // and fetch counts of every pixel (no discards).
-    void reliefPass(Method method, bool tiling, bool hits) {
+    // Sums lights [first, end) of `lightsSsbo` (default: every light of the set's buffer), into
+    // `framebuffer` (default: the frame's HDR target).
+    void reliefPass(Method method, bool tiling, bool hits, int first = 0, int end = std::numeric_limits<int>::max(),
+                    GLuint lightsSsbo = 0, GLuint framebuffer = 0) {
+        if (!framebuffer) framebuffer = fbo.get();
         const GLuint prog = program(method);
         const GLenum colorOnly[] = {GL_COLOR_ATTACHMENT0, GL_NONE, GL_NONE, GL_NONE};
         const GLenum hitsOnly[] = {GL_NONE, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
         gl().UseProgram(prog);
         gl().ProgramUniform1i(prog, hitsPassLocation, hits);
+        gl().ProgramUniform1i(prog, lightFirstLocation, first);
+        gl().ProgramUniform1i(prog, lightEndLocation, end);
         const GLuint cone = coneFor(method);
         const GLuint sampler = tiling ? samplerRepeat.get() : samplerClamp.get();
         gl().BindTextureUnit(DepthUnit, depthTex.get());
@@ -304,10 +413,11 @@ struct Renderer::Impl {
         for (GLuint unit : {DepthUnit, NormalUnit, ColorUnit}) gl().BindSampler(unit, sampler);
         // Cone ratios are read from the nearest texel: each holds over its texel's square (ConeMap.hpp).
         gl().BindSampler(ConeUnit, tiling ? samplerNearestRepeat.get() : samplerNearest.get());
-        if (lightBuffer) gl().BindBufferBase(GL_SHADER_STORAGE_BUFFER, lightsBinding, lightBuffer.get());
-        gl().NamedFramebufferDrawBuffers(fbo.get(), 4, hits ? hitsOnly : colorOnly);
+        if (!lightsSsbo) lightsSsbo = lightBuffer.get();
+        if (lightsSsbo) gl().BindBufferBase(GL_SHADER_STORAGE_BUFFER, lightsBinding, lightsSsbo);
+        gl().NamedFramebufferDrawBuffers(framebuffer, 4, hits ? hitsOnly : colorOnly);
         gl().DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-        if (hits) gl().NamedFramebufferDrawBuffers(fbo.get(), 4, colorOnly);
+        if (hits) gl().NamedFramebufferDrawBuffers(framebuffer, 4, colorOnly);
     }
 
     GLuint coneFor(Method m) const {
@@ -330,21 +440,276 @@ struct Renderer::Impl {
 
     // HDR -> the caller's framebuffer: exposure, tone curve, sRGB, and the background (flat or
     // the probe) where the relief does not cover.
-    void displayPass(unsigned target, const Rect& rect, bool upscaled, bool environmentBackground) {
+    // `radiance` is the HDR texture shown (the frame's, or a progressive picture's), its
+    // radiance multiplied by `radianceScale`.
+    void displayPass(unsigned target, const Rect& rect, bool upscaled, bool environmentBackground, GLuint radiance = 0,
+                     float radianceScale = 1.0f) {
+        if (!radiance) radiance = hdrTex.get();
         gl().BindFramebuffer(GL_FRAMEBUFFER, target);
         gl().Viewport(rect.x, rect.y, rect.width, rect.height);
         gl().UseProgram(tonemapProgram.get());
+        gl().ProgramUniform1f(tonemapProgram.get(), radianceScaleLocation, radianceScale);
         // Full resolution reads texel for texel; a reduced frame is upscaled bilinearly.
-        gl().BindTextureUnit(HdrUnit, hdrTex.get());
+        gl().BindTextureUnit(HdrUnit, radiance);
         gl().BindSampler(HdrUnit, upscaled ? samplerClamp.get() : samplerNearest.get());
-        backgroundBinding(environmentBackground);
+        backgroundBinding(environmentBackground, radiance);
         gl().DrawArrays(GL_TRIANGLES, 0, 3);
     }
 
     // The probe background: wraps in φ, clamps at the poles, trilinear over its mip chain.
-    void backgroundBinding(bool environmentBackground) {
-        gl().BindTextureUnit(EnvironmentUnit, environmentBackground ? envTex.get() : hdrTex.get());
+    void backgroundBinding(bool environmentBackground, GLuint unused) {
+        gl().BindTextureUnit(EnvironmentUnit, environmentBackground ? envTex.get() : unused);
         gl().BindSampler(EnvironmentUnit, samplerEnvironment.get());
+    }
+
+    // --- Progressive frames (ARCHITECTURE.md, "Progressive frames") ---
+    using Clock = std::chrono::steady_clock;
+    static double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+    ProgressiveKey progressiveKey(const RenderSettings& s, int w, int h) const {
+        ProgressiveKey k;
+        k.settings = s;
+        k.settings.exposure = 0.0f;
+        k.settings.toneMap = ToneMap::Clamp;
+        k.settings.background = glm::vec3(0.0f);
+        k.settings.environmentBackground = false;
+        k.width = w;
+        k.height = h;
+        k.content = contentGeneration;
+        k.textures = {depthTex.get(), normalTex.get(), colorTex.get(), coneTex[0].get(), coneTex[1].get()};
+        return k;
+    }
+
+    // The light set, strongest first, without the lights relief.frag skips (below the horizon).
+    void orderLights(const RenderSettings& s) {
+        const auto want = std::make_tuple(lightsGeneration, s.probeOnFloor, s.probeRotation);
+        if (orderedFor == want && orderedLightBuffer) return;
+        constexpr float horizonEpsilon = 1e-4f;  // common.glsl's HORIZON_EPSILON, compared as the shader does
+        const ProbePlacement placement = s.probeOnFloor ? ProbePlacement::Floor : ProbePlacement::Wall;
+        std::vector<ProgressiveLight> list;
+        list.reserve(lights.lights.size());
+        int skipped = 0;
+        for (const auto& light : lights.lights) {
+            ProgressiveLight l{};
+            const glm::dvec3 w = probeToWorld(light.direction, placement, s.probeRotation);
+            for (int c = 0; c < 3; ++c) {
+                l.data[c] = float(w[c]);
+                l.data[4 + c] = float(light.power[c]);
+            }
+            if (l.data[2] <= horizonEpsilon) {
+                ++skipped;
+                continue;
+            }
+            l.power = double(l.data[4]) + l.data[5] + l.data[6];
+            list.push_back(l);
+        }
+        std::stable_sort(list.begin(), list.end(), [](const ProgressiveLight& a, const ProgressiveLight& b) { return a.power > b.power; });
+        std::vector<float> data(std::max<std::size_t>(list.size(), 1) * 8, 0.0f);  // a buffer is never empty
+        orderedPower.clear();
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            std::copy(std::begin(list[i].data), std::end(list[i].data), data.begin() + std::ptrdiff_t(i * 8));
+            orderedPower.push_back(list[i].power);
+        }
+        orderedLightBuffer = createBuffer(*context);
+        gl().NamedBufferStorage(orderedLightBuffer.get(), GLsizeiptr(data.size() * sizeof(float)), data.data(), 0);
+        orderedSkipped = skipped;
+        orderedFor = want;
+    }
+
+    GlTexture makeFloatTarget(int w, int h) {
+        GlTexture tex = createTexture(*context, GL_TEXTURE_2D);
+        gl().TextureStorage2D(tex.get(), 1, GL_RGBA32F, w, h);
+        gl().TextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl().TextureParameteri(tex.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        return tex;
+    }
+
+    GlFramebuffer makeFramebufferFor(const GlTexture& tex) {
+        GlFramebuffer f = createFramebuffer(*context);
+        gl().NamedFramebufferTexture(f.get(), GL_COLOR_ATTACHMENT0, tex.get(), 0);
+        const GLenum colorOnly[] = {GL_COLOR_ATTACHMENT0, GL_NONE, GL_NONE, GL_NONE};
+        gl().NamedFramebufferDrawBuffers(f.get(), 4, colorOnly);
+        if (gl().CheckNamedFramebufferStatus(f.get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            throw Error("the progressive frame's framebuffer is incomplete on this GL driver");
+        return f;
+    }
+
+    void clearColor(GLuint framebuffer) {
+        const GLfloat zero[4] = {0, 0, 0, 0};
+        gl().Disable(GL_SCISSOR_TEST);  // clears honour the scissor
+        gl().ClearNamedFramebufferfv(framebuffer, GL_COLOR, 0, zero);
+    }
+
+    // Units per pixel of one pass over the picture: the view ray, and what is lit with it.
+    double passUnits(const ProgressiveView& v, int batchLights) const {
+        const RenderSettings& s = v.settings;
+        if (v.lightSet) return 1.0 + batchLights * lightUnits(s);
+        if (s.display != DisplayMode::Shaded) return 1.0;
+        if (lightingMode(s) == int(LightingMode::SH9)) return 1.0 + shadowlessLightUnits;
+        return 1.0 + lightUnits(s);
+    }
+
+    void startPicture(ProgressiveView& v, const ProgressiveKey& key, const RenderSettings& s) {
+        const int w = key.width, h = key.height;
+        v.key = key;
+        v.settings = s;
+        v.showing = Showing::Nothing;
+        v.complete = false;
+        v.pictureMs = 0.0;
+        v.lightSet = s.display == DisplayMode::Shaded && lightingMode(s) == int(LightingMode::LightSet);
+        v.lightsTotal = v.lightsSkipped = v.lightsDrawable = 0;
+        v.totalPower = v.shownPower = v.batchPower = 0.0;
+        if (v.lightSet) {
+            orderLights(s);
+            v.lightsTotal = int(lights.lights.size());
+            v.lightsSkipped = orderedSkipped;
+            v.lightsDrawable = int(orderedPower.size());
+            v.totalPower = std::accumulate(orderedPower.begin(), orderedPower.end(), 0.0);
+        }
+        v.shownLights = 0;
+        v.batchIndex = v.batchFirst = v.batchEnd = 0;
+        v.batchPlanned = false;
+        if (!v.workFbo || v.w != w || v.h != h) {
+            v.workFbo.reset();
+            v.work = makeFloatTarget(w, h);
+            v.shown = makeFloatTarget(w, h);
+            v.workFbo = makeFramebufferFor(v.work);
+            v.w = w;
+            v.h = h;
+        }
+        clearColor(v.workFbo.get());
+    }
+
+    // The GL time the rest of the picture is expected to take.
+    double predictRemainingMs(const ProgressiveView& v) const {
+        if (v.complete) return 0.0;
+        const double pixels = double(v.w) * v.h;
+        if (!v.lightSet) return pixels * passUnits(v, 0) * nsPerUnit * 1e-6;
+        const int remaining = v.lightsDrawable - v.batchFirst;
+        const double batches = 1.0 + std::ceil(double(remaining) / maxBatchLights);
+        return pixels * (batches + remaining * lightUnits(v.settings)) * nsPerUnit * 1e-6;
+    }
+
+    // The next batch: lights outer (1, 2, 4, ... up to maxBatchLights of them, fewer when the
+    // smallest tile of that many would exceed a chunk's time), tiles inner, each tile sized so
+    // that one chunk takes about `chunkMs`.
+    void planBatch(ProgressiveView& v, double chunkMs) {
+        int batch = 0;
+        const double smallestTile = double(std::min(v.w, 4 * minBandSegment)) * std::min(v.h, bandRows);
+        if (v.lightSet) {
+            const double lu = lightUnits(v.settings);
+            const double unitsPerSmallTile = chunkMs * 1e6 / (nsPerUnit * smallestTile);
+            const int forTile = int(std::clamp((unitsPerSmallTile - 1.0) / lu, 1.0, double(maxBatchLights)));
+            const int growing = 1 << std::min(v.batchIndex, 20);
+            batch = std::min({v.lightsDrawable - v.batchFirst, growing, maxBatchLights, forTile});
+        }
+        v.batchEnd = v.batchFirst + std::max(batch, 0);
+        v.batchPower = std::accumulate(orderedPower.begin() + std::min<std::ptrdiff_t>(v.batchFirst, std::ptrdiff_t(orderedPower.size())),
+                                       orderedPower.begin() + std::min<std::ptrdiff_t>(v.batchEnd, std::ptrdiff_t(orderedPower.size())), 0.0);
+        if (!v.lightSet) v.batchPower = 0.0;
+        const double tilePixels = chunkMs * 1e6 / (nsPerUnit * passUnits(v, v.batchEnd - v.batchFirst));
+        // Whole rows where a band of bandRows fits, else band segments.
+        const int rows = int(tilePixels / v.w) / bandRows * bandRows;
+        if (rows >= bandRows) {
+            v.tileW = v.w;
+            v.tileH = std::min(rows, v.h);
+        } else {
+            v.tileH = std::min(bandRows, v.h);
+            v.tileW = std::clamp(int(tilePixels / v.tileH) / 64 * 64, std::min(minBandSegment, v.w), v.w);
+        }
+        v.tilesX = (v.w + v.tileW - 1) / v.tileW;
+        v.tilesY = (v.h + v.tileH - 1) / v.tileH;
+        v.nextTile = 0;
+        v.batchPlanned = true;
+    }
+
+    // The next chunk's tile, GL style (rows from the top of the picture down).
+    Rect nextTileRect(const ProgressiveView& v) const {
+        const int tx = v.nextTile % v.tilesX, ty = v.nextTile / v.tilesX;
+        const int x0 = tx * v.tileW, x1 = std::min(v.w, x0 + v.tileW);
+        const int y1 = v.h - ty * v.tileH, y0 = std::max(0, y1 - v.tileH);
+        return Rect{x0, y0, x1 - x0, y1 - y0};
+    }
+
+    double predictChunkMs(const ProgressiveView& v) const {
+        const Rect t = nextTileRect(v);
+        return double(t.width) * t.height * passUnits(v, v.batchEnd - v.batchFirst) * nsPerUnit * 1e-6;
+    }
+
+    // Measured chunks move the estimate: up at once (the next chunk must not overrun), down by
+    // at most half a chunk (a tile of background costs little and says little of the next).
+    void calibrate(double ms, double pixels, double units) {
+        if (pixels * units <= 0.0 || !(ms > 0.0)) return;
+        const double measured = ms * 1e6 / (pixels * units);
+        nsPerUnit = measured > nsPerUnit ? measured : std::max(measured, 0.5 * nsPerUnit);
+        nsPerUnit = std::clamp(nsPerUnit, 1e-4, 1e6);
+    }
+
+    // One chunk: a tile of the picture, the batch's lights added into the work texture (RGB
+    // summed, alpha = coverage kept by MAX). Finished before it returns, so its time is known.
+    void drawChunk(ProgressiveView& v) {
+        const Rect t = nextTileRect(v);
+        const Clock::time_point start = Clock::now();
+        gl().BindFramebuffer(GL_FRAMEBUFFER, v.workFbo.get());
+        gl().Viewport(0, 0, v.w, v.h);
+        gl().Disable(GL_DEPTH_TEST);
+        gl().Disable(GL_CULL_FACE);
+        gl().Enable(GL_SCISSOR_TEST);
+        gl().Scissor(t.x, t.y, t.width, t.height);
+        gl().Disable(GL_BLEND);
+        gl().Enablei(GL_BLEND, 0);
+        gl().BlendFuncSeparatei(0, GL_ONE, GL_ONE, GL_ONE, GL_ONE);
+        gl().BlendEquationSeparatei(0, GL_FUNC_ADD, GL_MAX);
+        reliefPass(v.settings.method, v.settings.tiling, false, v.batchFirst, v.batchEnd, v.lightSet ? orderedLightBuffer.get() : 0,
+                   v.workFbo.get());
+        gl().Disable(GL_BLEND);
+        gl().Disable(GL_SCISSOR_TEST);
+        gl().Finish();
+        calibrate(msSince(start), double(t.width) * t.height, passUnits(v, v.batchEnd - v.batchFirst));
+        if (++v.nextTile < v.tilesX * v.tilesY) return;
+        // The batch is in every tile.
+        v.shownLights = v.batchEnd;
+        v.shownPower += v.batchPower;
+        v.batchFirst = v.batchEnd;
+        ++v.batchIndex;
+        v.batchPlanned = false;
+        if (!v.lightSet || v.batchFirst >= v.lightsDrawable) {
+            v.complete = true;
+            return;
+        }
+        gl().CopyImageSubData(v.work.get(), GL_TEXTURE_2D, 0, 0, 0, 0, v.shown.get(), GL_TEXTURE_2D, 0, 0, 0, 0, v.w, v.h, 1);
+        v.showing = Showing::Sum;
+    }
+
+    // The cheap picture shown at once after a change: a light set's SH9 irradiance (unshadowed),
+    // other frames as they are; at the scale whose expected cost fits min(budget, 20 ms).
+    void drawPreview(ProgressiveView& v, const Rect& rect, double budgetMs) {
+        RenderSettings s = v.settings;
+        if (v.lightSet) s.lighting = LightingMode::SH9;
+        const double units = v.lightSet ? 1.0 + shadowlessLightUnits : passUnits(v, 0);
+        const double fullMs = double(v.w) * v.h * units * nsPerUnit * 1e-6;
+        const double scale = std::clamp(std::sqrt(std::min(previewBudgetMs, budgetMs) / std::max(fullMs, 1e-9)), minPreviewScale, 1.0);
+        const int pw = std::max(1, int(std::lround(v.w * scale))), ph = std::max(1, int(std::lround(v.h * scale)));
+        const Clock::time_point start = Clock::now();
+        if (!v.previewFbo || v.pw != pw || v.ph != ph) {
+            v.previewFbo.reset();
+            v.preview = makeFloatTarget(pw, ph);
+            v.previewFbo = makeFramebufferFor(v.preview);
+            v.pw = pw;
+            v.ph = ph;
+        }
+        uploadFrameParameters(frameParameters(s, rect, sceneW ? double(sceneH) / sceneW : 1.0));
+        clearColor(v.previewFbo.get());
+        gl().BindFramebuffer(GL_FRAMEBUFFER, v.previewFbo.get());
+        gl().Viewport(0, 0, pw, ph);
+        gl().Disable(GL_DEPTH_TEST);
+        gl().Disable(GL_CULL_FACE);
+        gl().Disable(GL_BLEND);
+        reliefPass(s.method, s.tiling, false, 0, std::numeric_limits<int>::max(), 0, v.previewFbo.get());
+        gl().Finish();
+        calibrate(msSince(start), double(pw) * ph, units);
+        v.showing = Showing::Preview;
+        v.previewScale = double(pw) / v.w;
     }
 };
 
@@ -366,13 +731,16 @@ void Renderer::initialize(ProcLoader loader, CurrentContextQuery currentContext)
     d->context = std::move(context);
     try {
         d->vao = createVertexArray(*d->context);
+        // The scene's samplers (depth, normals, colour): bilinear on level 0 until the first frame
+        // says whether filtering is on (uploadFrameParameters).
         d->samplerClamp = d->makeSampler(GL_LINEAR, GL_LINEAR, GL_CLAMP_TO_EDGE, GL_CLAMP_TO_EDGE);
         d->samplerRepeat = d->makeSampler(GL_LINEAR, GL_LINEAR, GL_REPEAT, GL_REPEAT);
         d->samplerNearest = d->makeSampler(GL_NEAREST, GL_NEAREST, GL_CLAMP_TO_EDGE, GL_CLAMP_TO_EDGE);
         d->samplerNearestRepeat = d->makeSampler(GL_NEAREST, GL_NEAREST, GL_REPEAT, GL_REPEAT);
         d->samplerEnvironment = d->makeSampler(GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, GL_REPEAT, GL_CLAMP_TO_EDGE);
         const std::string header = programHeader(Method::Texture);
-        d->tonemapProgram = d->link(header + shaderSource("fullscreen.vert"), header + shaderSource("tonemap.frag"), "tonemap");
+        d->tonemapProgram = d->link(header + shaderSource("fullscreen.vert"),
+                                    header + progressiveDefines() + shaderSource("tonemap.frag"), "tonemap");
         checkFrameBlockLayout(d->gl(), d->tonemapProgram.get());
         for (GlBuffer& b : d->frameBlocks) {
             b = createBuffer(*d->context);
@@ -402,10 +770,14 @@ void Renderer::setScene(const SceneTextures& scene) {
     if (!d->ready) throw Error("renderer used before initialize()");
     if (scene.depth.empty() || scene.depth.channels != 1) throw Error("renderer: the depth texture needs 1 channel");
     if (scene.normals.empty() || scene.normals.channels != 3) throw Error("renderer: the normal texture needs 3 channels");
-    d->depthTex = d->uploadTexture(scene.depth, GL_R32F);
-    d->normalTex = d->uploadTexture(scene.normals, GL_RGBA16F);
+    // Full mip chains (mean-filtered by GenerateTextureMipmap): the colour and normal maps are
+    // read trilinearly over the pixel's footprint, the depth at the footprint's level
+    // (ALGORITHMS.md §3.10). With filtering off the scene samplers read level 0 only.
+    auto levels = [](const Image& img) { return 1 + int(std::floor(std::log2(double(std::max(img.width, img.height))))); };
+    d->depthTex = d->uploadTexture(scene.depth, GL_R32F, levels(scene.depth));
+    d->normalTex = d->uploadTexture(scene.normals, GL_RGBA16F, levels(scene.normals));
     d->hasColor = !scene.color.empty();
-    if (d->hasColor) d->colorTex = d->uploadTexture(scene.color, GL_RGBA16F);
+    if (d->hasColor) d->colorTex = d->uploadTexture(scene.color, GL_RGBA16F, levels(scene.color));
     else d->colorTex.reset();
     setConeMap({}, ConeKind::Relaxed);
     setConeMap({}, ConeKind::Conservative);
@@ -417,9 +789,14 @@ void Renderer::setScene(const SceneTextures& scene) {
 void Renderer::setLightSet(const LightSet& lights) {
     d->lights = lights;
     d->lightsDirty = true;
+    ++d->lightsGeneration;
+    ++d->contentGeneration;
 }
 
-void Renderer::setSH9(const SH9& sh) { d->sh = sh; }
+void Renderer::setSH9(const SH9& sh) {
+    d->sh = sh;
+    ++d->contentGeneration;  // the light-set preview, and SH9 frames
+}
 
 void Renderer::setEnvironmentImage(const Image& probe) {
     if (probe.empty()) {
@@ -485,7 +862,7 @@ FrameStats Renderer::render(const RenderSettings& s, unsigned target, const Rect
     gl.BindVertexArray(d->vao.get());
     d->reliefPass(s.method, s.tiling, false);
     if (withHits) d->reliefPass(s.method, s.tiling, true);
-    d->displayPass(target, rect, renderScale < 1.0, params.envBackground != 0);
+    d->displayPass(target, rect, renderScale < 1.0, params.envBackground != 0, d->hdrTex.get(), 1.0f);
     if (timed) d->timer.end(gl);
     d->lastDisplay = rect;
 
@@ -494,6 +871,93 @@ FrameStats Renderer::render(const RenderSettings& s, unsigned target, const Rect
     gl.UseProgram(0);
     return d->timer.stats();
 }
+
+Renderer::ProgressiveStatus Renderer::renderProgressive(const RenderSettings& s, unsigned target, const Rect& rect,
+                                                        const ProgressiveOptions& options) {
+    if (!d->ready) throw Error("renderer used before initialize()");
+    ProgressiveStatus status;
+    if (rect.width <= 0 || rect.height <= 0) return status;
+    if (!hasScene()) throw Error("renderer has no scene");
+    if (!canRender(s.method))
+        throw Error(std::string("renderer: method '") + std::string(methodName(s.method)) + "' needs a cone map of its kind");
+    const auto& gl = d->gl();
+    Impl::ProgressiveView& v = d->progressive[options.view == 1 ? 1 : 0];
+    const double budget = options.budgetMilliseconds > 0.0 ? options.budgetMilliseconds : 0.0;  // NaN: 0
+    d->uploadLights(s);
+    d->program(s.method);  // compiled outside the measured chunks
+    const FrameBlock params = d->frameParameters(s, rect, sceneAspect());
+    gl.BindVertexArray(d->vao.get());
+    const Impl::Clock::time_point start = Impl::Clock::now();
+    const Impl::ProgressiveKey key = d->progressiveKey(s, rect.width, rect.height);
+    if (!(v.key == key)) {
+        d->startPicture(v, key, s);
+        status.restarted = true;
+    }
+    // A chunk is a third of the budget, so that a misjudged one still ends near it.
+    const double chunkMs = std::clamp(budget / 3.0, 2.0, 250.0);
+    const bool fits = d->predictRemainingMs(v) <= budget;
+    bool drewSomething = false;
+    if (status.restarted && !fits) {
+        d->drawPreview(v, rect, budget);
+        drewSomething = true;
+    }
+    d->uploadFrameParameters(params);
+    // Dragging: the preview only, unless the whole picture fits the budget.
+    if (!options.previewOnly || (status.restarted && fits)) {
+        while (!v.complete) {
+            if (!v.batchPlanned) d->planBatch(v, chunkMs);
+            if (drewSomething && Impl::msSince(start) + d->predictChunkMs(v) > budget) break;
+            d->drawChunk(v);
+            drewSomething = true;
+            ++status.chunks;
+        }
+    }
+    if (!v.complete && v.showing == Impl::Showing::Nothing) {  // asked for no work, or none fitted
+        d->drawPreview(v, rect, budget);
+        d->uploadFrameParameters(params);
+    }
+    status.sliceMilliseconds = Impl::msSince(start);
+    v.pictureMs += status.sliceMilliseconds;
+
+    GLuint shown = v.work.get();
+    bool upscaled = false;
+    float radianceScale = 1.0f;
+    if (!v.complete && v.showing == Impl::Showing::Sum) {
+        shown = v.shown.get();
+        if (v.shownPower > 0.0) radianceScale = float(v.totalPower / v.shownPower);
+    } else if (!v.complete) {
+        shown = v.preview.get();
+        upscaled = v.pw != v.w || v.ph != v.h;
+    }
+    d->displayPass(target, rect, upscaled, params.envBackground != 0, shown, radianceScale);
+    d->lastDisplay = rect;
+    gl.BindVertexArray(0);
+    gl.UseProgram(0);
+
+    status.complete = v.complete;
+    status.preview = !v.complete && v.showing == Impl::Showing::Preview;
+    status.previewScale = status.preview ? v.previewScale : 1.0;
+    status.pictureMilliseconds = v.pictureMs;
+    if (v.lightSet) {
+        status.lightsTotal = v.lightsTotal;
+        status.lightsDone = v.complete ? v.lightsTotal : v.lightsSkipped + (v.showing == Impl::Showing::Sum ? v.shownLights : 0);
+    }
+    if (v.complete) {
+        status.fraction = 1.0;
+    } else if (v.batchPlanned) {
+        const double tiles = double(v.nextTile) / std::max(1, v.tilesX * v.tilesY);
+        status.fraction = v.lightSet && v.lightsDrawable > 0
+                              ? (v.batchFirst + (v.batchEnd - v.batchFirst) * tiles) / v.lightsDrawable
+                              : tiles;
+    } else if (v.lightSet && v.lightsDrawable > 0) {
+        status.fraction = double(v.batchFirst) / v.lightsDrawable;
+    }
+    return status;
+}
+
+void Renderer::restartProgressive() { ++d->contentGeneration; }
+
+double Renderer::progressiveCostNanoseconds() const { return d->nsPerUnit; }
 
 void Renderer::clearTarget(unsigned framebuffer, const glm::vec3& c) {
     if (!d->ready) return;

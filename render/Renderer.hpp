@@ -96,6 +96,45 @@ public:
     FrameStats render(const RenderSettings& settings, unsigned targetFramebuffer, const Rect& rect, double renderScale,
                       bool withHits = false, GpuTiming timing = GpuTiming::Deferred);
 
+    // --- Progressive frames (docs/ARCHITECTURE.md, "Progressive frames") ---
+    // The interactive form for frames too heavy for one event-loop turn (a light set of
+    // hundreds of lights on a CPU rasteriser takes seconds). Each call continues the picture of
+    // `settings` at `rect`'s size, does at most about `budgetMilliseconds` of GL work (chunks of
+    // screen tile x range of lights, added into a float work texture) and draws the best image
+    // it has into `rect` of the target: the exact picture when complete, otherwise a cheap
+    // preview (SH9, unshadowed, maybe at a reduced scale) or the light sum so far scaled by
+    // total power / power drawn. A change of anything the picture depends on (settings other
+    // than exposure, tone curve and background; the rect's size; lights, SH9, probe) starts it
+    // afresh; after setScene() or setConeMap() call restartProgressive(). When complete, the
+    // image equals the one-pass render() of the same settings (up to float summation order).
+    struct ProgressiveOptions {
+        double budgetMilliseconds = 40.0;  // +infinity: finish the picture in this call
+        bool previewOnly = false;          // while the user drags: the preview, no refinement
+        int view = 0;                      // 0 or 1: two independent pictures (a split view)
+    };
+    struct ProgressiveStatus {
+        bool complete = false;   // what was drawn is the finished picture
+        bool restarted = false;  // this call began a new picture
+        bool preview = false;    // what was drawn is the cheap preview
+        double previewScale = 1.0;  // of the preview, when shown
+        int lightsDone = 0;      // light-set frames: lights summed in the image shown (those
+        int lightsTotal = 0;     // below the horizon count as done: they add nothing); 0 / 0 otherwise
+        double fraction = 0.0;   // estimated share of the picture's work done, 0..1
+        double sliceMilliseconds = 0.0;    // wall time of this call's GL work (each chunk finished)
+        double pictureMilliseconds = 0.0;  // the same, summed over the calls of this picture
+        int chunks = 0;                    // chunks drawn in this call
+    };
+    ProgressiveStatus renderProgressive(const RenderSettings& settings, unsigned targetFramebuffer, const Rect& rect,
+                                        const ProgressiveOptions& options);
+    ProgressiveStatus renderProgressive(const RenderSettings& settings, unsigned targetFramebuffer, const Rect& rect) {
+        return renderProgressive(settings, targetFramebuffer, rect, ProgressiveOptions{});
+    }
+    // Starts every progressive picture afresh on its next call (the scene or a cone map changed).
+    void restartProgressive();
+    // The cost model's current estimate: GL nanoseconds per pixel per work unit (a view ray or a
+    // shadowed light), calibrated from the measured chunks.
+    double progressiveCostNanoseconds() const;
+
     // Fills a target with a linear colour (shown before any scene is loaded).
     void clearTarget(unsigned framebuffer, const glm::vec3& linearColor);
 

@@ -72,6 +72,7 @@ const BlockMember frameBlockMembers[] = {
     RELIEVO_MEMBER("u_lighting", lighting),         RELIEVO_MEMBER("u_toneMap", toneMap),
     RELIEVO_MEMBER("u_tiling", tiling),             RELIEVO_MEMBER("u_shadows", shadows),
     RELIEVO_MEMBER("u_hasColor", hasColor),         RELIEVO_MEMBER("u_envBackground", envBackground),
+    RELIEVO_MEMBER("u_grazingLinearSteps", grazingLinearSteps), RELIEVO_MEMBER("u_filtering", filtering),
 };
 #undef RELIEVO_MEMBER
 

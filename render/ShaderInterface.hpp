@@ -40,7 +40,7 @@ struct FrameBlock {
     std::int32_t linearSteps, binarySteps, secantSteps, iterations;
     std::int32_t coneSteps, lightCount, display, lighting;
     std::int32_t toneMap, tiling, shadows, hasColor;
-    std::int32_t envBackground, pad[3];
+    std::int32_t envBackground, grazingLinearSteps, filtering, pad;
 };
 static_assert(sizeof(FrameBlock) == 480);
 

@@ -43,6 +43,8 @@ layout(std140, binding = FRAME_BLOCK_BINDING) uniform FrameParameters {
     bool u_shadows;
     bool u_hasColor;
     bool u_envBackground;  // draw the probe where no relief is
+    int u_grazingLinearSteps;  // > 0: adaptive linear steps, this many at grazing incidence; 0: fixed
+    bool u_filtering;          // depth search at the footprint's level of detail (ALGORITHMS.md §3.10)
 };
 
 vec3 srgbEncode(vec3 c) {

@@ -12,6 +12,11 @@ layout(binding = NORMAL_UNIT) uniform sampler2D u_normals;
 layout(binding = COLOR_UNIT) uniform sampler2D u_color;
 // The hits pass differs from the colour pass of the same frame by this alone.
 layout(location = HITS_PASS_LOCATION) uniform bool u_hitsPass;
+// The range of the light set this pass sums, [u_lightFirst, u_lightEnd) (clamped to
+// u_lightCount): the one-pass render draws them all, a progressive chunk a batch of them and
+// adds it to the work texture (Renderer.cpp, "Progressive frames" in ARCHITECTURE.md).
+layout(location = LIGHT_FIRST_LOCATION) uniform int u_lightFirst;
+layout(location = LIGHT_END_LOCATION) uniform int u_lightEnd;
 
 // Environment lights in the world (tangent) frame: direction toward the light, RGB power.
 struct EnvironmentLight {
@@ -33,14 +38,14 @@ vec3 shIrradiance(vec3 nWorld) {
 }
 
 vec3 normalAt(vec2 uv) {
-    vec3 n = texture(u_normals, uv).xyz;
+    vec3 n = footprintTexture(u_normals, uv).xyz;
     float len = length(n);
     return len > NORMAL_EPSILON ? n / len : vec3(0.0, 0.0, 1.0);
 }
 
 vec3 albedoAt(vec2 uv) {
     if (!u_hasColor) return vec3(0.8);
-    vec4 c = texture(u_color, uv);
+    vec4 c = footprintTexture(u_color, uv);
     if (c.a < 0.5) {
         // No data (seen by no photograph): a neutral hatch, never used as albedo.
         float stripe = step(0.5, fract((gl_FragCoord.x + gl_FragCoord.y) / 12.0));
@@ -65,6 +70,7 @@ float visibilityToward(vec2 uv, float t, vec3 L) {
 }
 
 void main() {
+    setFootprint(v_uv);  // first, in uniform control flow (ALGORITHMS.md §3.10)
     vec3 V = normalize(v_world - u_eye);  // from the eye into the surface
     if (V.z >= -GRAZING_EPSILON) discard;  // seen from below the plane
     vec2 entry = v_uv;
@@ -134,9 +140,11 @@ void main() {
     }
 
     if (u_lighting == LIGHTING_LIGHT_SET) {
-        // All the probe's lights in one pass: L = (ρ/π) Σ E_i max(0, n·l_i) V_i.
+        // The lights of this pass: L = (ρ/π) Σ E_i max(0, n·l_i) V_i; a progressive frame adds
+        // the passes of consecutive ranges.
         vec3 sum = vec3(0.0);
-        for (int i = 0; i < u_lightCount; ++i) {
+        int end = min(u_lightEnd, u_lightCount);
+        for (int i = max(u_lightFirst, 0); i < end; ++i) {
             vec3 Li = u_lights[i].direction.xyz;
             if (Li.z <= HORIZON_EPSILON) continue;  // below the macro-surface's horizon
             float ndl = dot(n, Li);

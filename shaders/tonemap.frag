@@ -7,6 +7,9 @@ layout(binding = HDR_UNIT) uniform sampler2D u_hdr;
 // Lat-long probe (ALGORITHMS.md §1), uploaded bottom row first, with mipmaps; sampled with
 // wrap in s (φ runs round) and clamp in t (the poles).
 layout(binding = ENVIRONMENT_UNIT) uniform sampler2D u_env;
+// A progressive frame's light-set sum shown before every light is in: total power / power
+// drawn (1 otherwise, and exactly 1 once complete).
+layout(location = RADIANCE_SCALE_LOCATION) uniform float u_radianceScale;
 
 // The probe seen along the ray through `ndc`.
 vec3 environment(vec2 ndc) {
@@ -27,7 +30,7 @@ void main() {
     vec2 p = (gl_FragCoord.xy - u_offset) / u_size;
     vec4 hdr = texture(u_hdr, p);
     vec3 c = vec3(0.0);
-    if (hdr.a > 0.0) c = toneCurve(hdr.rgb / hdr.a * u_exposureScale, u_toneMap);  // coverage < 1 only where an upscaled edge blends
+    if (hdr.a > 0.0) c = toneCurve(hdr.rgb / hdr.a * (u_exposureScale * u_radianceScale), u_toneMap);  // coverage < 1 only where an upscaled edge blends
     vec3 background = u_background;
     if (u_envBackground) background = clamp(toneCurve(environment(p * 2.0 - 1.0) * u_exposureScale, u_toneMap), 0.0, 1.0);
     o_color = vec4(srgbEncode(mix(background, clamp(c, 0.0, 1.0), clamp(hdr.a, 0.0, 1.0))), 1.0);

@@ -21,12 +21,23 @@ AlgorithmPanel::AlgorithmPanel(Document* doc, QWidget* parent)
     shadows->setToolTip(tr("For the methods that search along the ray"));
     QComboBox* splitMethod = controls_->combo(Param::SplitMethod);
     QCheckBox* split = controls_->check(Param::SplitView, tr("Split view: compare with"));
+    QComboBox* display = controls_->combo(Param::Display);
+    QDoubleSpinBox* exposure = controls_->real(Param::Exposure);
+    QComboBox* tone = controls_->combo(Param::ToneMap);
+    method->setToolTip(tr("How the relief is traced: from plain texture mapping through the parallax and search methods "
+                          "to cone stepping (a cone method computes its cone map in the background)"));
+    split->setToolTip(tr("The right half of the view shows the method chosen here, on the same model and camera"));
+    splitMethod->setToolTip(tr("The method shown in the right half of the split view"));
+    display->setToolTip(tr("Shaded, albedo, normals (xyz as RGB), depth at the hit (white = top), or hit steps: a heat map "
+                           "of each pixel's depth fetches (blue few, red 32 or more)"));
+    exposure->setToolTip(tr("Exposure of the view, in EV"));
+    tone->setToolTip(tr("How radiance maps to the screen: clamp, Reinhard or ACES"));
     form->addRow(tr("Method"), method);
     form->addRow(QString(), shadows);
-    form->addRow(tr("Display"), controls_->combo(Param::Display));
+    form->addRow(tr("Display"), display);
     form->addRow(split, splitMethod);
-    form->addRow(tr("Exposure"), controls_->real(Param::Exposure));
-    form->addRow(tr("Tone curve"), controls_->combo(Param::ToneMap));
+    form->addRow(tr("Exposure"), exposure);
+    form->addRow(tr("Tone curve"), tone);
     setLayout(form);
     controls_->onChange({Param::Method, Param::SplitView, Param::SplitMethod}, [this, shadows, splitMethod] {
         const Project& p = doc_->project();

@@ -7,3 +7,8 @@ add_library(relievo_ui STATIC
   ModelPanel.cpp ProbePanel.cpp AlgorithmPanel.cpp StepsPanel.cpp JobsPanel.cpp)
 set_target_properties(relievo_ui PROPERTIES AUTOMOC ON)
 target_link_libraries(relievo_ui PUBLIC relievo_render Qt6::Widgets Qt6::OpenGLWidgets Qt6::Concurrent PRIVATE relievo_warnings)
+target_sources(relievo_ui PRIVATE Autosave.cpp)
+# Cone-map and job states as text (issue 10); jobs lower their TBB workers (JobManager) and the
+# image dialogs list OpenImageIO's extensions (FileDropEdit).
+target_sources(relievo_ui PRIVATE StatusText.cpp)
+target_link_libraries(relievo_ui PRIVATE TBB::tbb PkgConfig::OIIO)

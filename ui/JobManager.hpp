@@ -1,7 +1,9 @@
 #pragma once
 // Background jobs: a core algorithm runs on a pool thread (QtConcurrent + QPromise), reports
 // progress and polls cancellation through relievo::Progress, and its result lands on the GUI
-// thread only when complete. A cancelled or failed job changes nothing.
+// thread only when complete. A cancelled or failed job changes nothing. Jobs run at a lower
+// priority than the GUI thread and the renderer (the pool thread and every TBB worker that
+// helps it), so that a cone map computing on every core does not starve the view.
 #include "core/Progress.hpp"
 
 #include <QElapsedTimer>
@@ -44,6 +46,13 @@ public:
     // Blocks until every job has finished (for shutdown).
     void waitForAll();
 
+    // Runs `f` on this thread at the background priority (nice 10 on Linux, for this thread
+    // and for the TBB workers of the parallel loops `f` runs). A thread once lowered stays so:
+    // pool and TBB threads do only background work in the studio.
+    static void runAtBackgroundPriority(const std::function<void()>& f);
+    // The nice value the jobs' threads run at (Linux; elsewhere QThread::LowPriority is asked).
+    static constexpr int backgroundNice = 10;
+
 signals:
     void jobStarted(int id, const QString& name);
     void jobProgress(int id, double fraction);
@@ -81,13 +90,18 @@ int JobManager::start(const QString& name, std::function<T(Progress&)> work, std
     QFuture<T> future = QtConcurrent::run([work, error](QPromise<T>& promise) {
         promise.setProgressRange(0, 1000);
         PromiseProgress<T> progress(promise);
-        try {
-            T result = work(progress);
-            if (!promise.isCanceled()) promise.addResult(std::move(result));
-        } catch (const Cancelled&) {
-        } catch (const std::exception& e) {
-            *error = QString::fromStdString(e.what());
-        }
+        if (promise.isCanceled()) return;  // cancelled while it waited for a thread
+        runAtBackgroundPriority([&] {
+            try {
+                T result = work(progress);
+                if (!promise.isCanceled()) promise.addResult(std::move(result));
+            } catch (const Cancelled&) {
+            } catch (const std::bad_alloc&) {
+                *error = tr("out of memory");
+            } catch (const std::exception& e) {
+                *error = QString::fromStdString(e.what());
+            }
+        });
     });
     JobState state;
     state.name = name;

@@ -1,6 +1,7 @@
 #include "ui/JobsPanel.hpp"
 
 #include "ui/JobManager.hpp"
+#include "ui/Scheduler.hpp"
 
 #include <QHBoxLayout>
 #include <QLabel>
@@ -35,6 +36,27 @@ JobsPanel::JobsPanel(JobManager* jobs, QWidget* parent) : QWidget(parent), jobs_
     tick->start();
 }
 
+void JobsPanel::setScheduler(Scheduler* scheduler) {
+    if (scheduler_) disconnect(scheduler_, nullptr, this, nullptr);
+    scheduler_ = scheduler;
+    if (scheduler_) connect(scheduler_, &Scheduler::productStateChanged, this, &JobsPanel::rebuild);
+    rebuild();
+}
+
+namespace {
+QString productLabel(JobKind kind) {
+    switch (kind) {
+    case JobKind::Model: return JobsPanel::tr("Model");
+    case JobKind::Normals: return JobsPanel::tr("Normals");
+    case JobKind::RelaxedCones: return JobsPanel::tr("Cone map (relaxed)");
+    case JobKind::ConservativeCones: return JobsPanel::tr("Cone map (conservative)");
+    case JobKind::Environment: return JobsPanel::tr("Environment");
+    case JobKind::ProbePreview: return JobsPanel::tr("Probe preview");
+    }
+    return {};
+}
+}  // namespace
+
 void JobsPanel::rebuild() {
     while (QLayoutItem* item = list_->takeAt(0)) {
         if (QWidget* w = item->widget()) {
@@ -43,7 +65,32 @@ void JobsPanel::rebuild() {
         }
         delete item;
     }
-    empty_->setVisible(jobs_->jobs().empty());
+    bool anyStopped = false;
+    if (scheduler_) {
+        for (JobKind kind : {JobKind::Model, JobKind::Normals, JobKind::RelaxedCones, JobKind::ConservativeCones,
+                             JobKind::Environment, JobKind::ProbePreview}) {
+            const ProductState state = scheduler_->state(kind);
+            if (state != ProductState::Cancelled && state != ProductState::Failed) continue;
+            anyStopped = true;
+            auto* row = new QWidget;
+            auto* h = new QHBoxLayout(row);
+            h->setContentsMargins(0, 0, 0, 0);
+            auto* label = new QLabel(state == ProductState::Cancelled
+                                         ? tr("%1: cancelled").arg(productLabel(kind))
+                                         : tr("%1: failed: %2").arg(productLabel(kind), scheduler_->failure(kind)));
+            label->setWordWrap(true);
+            auto* compute = new QToolButton;
+            compute->setText(tr("Compute"));
+            compute->setObjectName(QString("compute%1").arg(int(kind)));
+            connect(compute, &QToolButton::clicked, this, [this, kind] {
+                if (scheduler_) scheduler_->compute(kind);
+            });
+            h->addWidget(label, 1);
+            h->addWidget(compute);
+            list_->addWidget(row);
+        }
+    }
+    empty_->setVisible(jobs_->jobs().empty() && !anyStopped);
     for (const auto& [id, job] : jobs_->jobs()) {
         auto* row = new QWidget;
         auto* h = new QHBoxLayout(row);

@@ -24,17 +24,84 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QLocale>
 #include <QMimeData>
+#include <QPainter>
+#include <QPushButton>
+#include <QScreen>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
 #include <QUndoStack>
+#include <QWindow>
 
 #include <algorithm>
 #include <cstdio>
 #include <memory>
 
 namespace relievo::ui {
+
+namespace {
+
+// A dock's panel in a scroll area: a dock can be as short as the user likes (the panel scrolls),
+// so no panel's height sets the window's minimum. Its width is the panel's minimum as first
+// shown plus a vertical scroll bar, and stays so: text that changes later never widens the dock
+// (a panel that outgrows it scrolls sideways).
+class DockScrollArea : public QScrollArea {
+public:
+    explicit DockScrollArea(QWidget* panel) {
+        setWidget(panel);
+        setWidgetResizable(true);
+        setFrameShape(QFrame::NoFrame);
+        setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+        setVerticalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+    }
+    QSize minimumSizeHint() const override {
+        return {panelWidth() + verticalScrollBar()->sizeHint().width() + 2 * frameWidth(), QScrollArea::minimumSizeHint().height()};
+    }
+    QSize sizeHint() const override {
+        const QSize panel = widget()->sizeHint();
+        return {std::max(panelWidth(), panel.width()) + verticalScrollBar()->sizeHint().width() + 2 * frameWidth(),
+                std::min(panel.height(), 24 * fontMetrics().height())};
+    }
+
+protected:
+    void showEvent(QShowEvent* e) override {
+        if (stableWidth_ < 0) stableWidth_ = widget()->minimumSizeHint().width();
+        QScrollArea::showEvent(e);
+    }
+
+private:
+    int panelWidth() const { return stableWidth_ >= 0 ? stableWidth_ : widget()->minimumSizeHint().width(); }
+    int stableWidth_ = -1;
+};
+
+// The status bar's file name: as wide as there is room, elided in the middle, never wider.
+class ElidedLabel : public QLabel {
+public:
+    ElidedLabel() { setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred); }
+    void setFullText(const QString& text) {
+        full_ = text;
+        setToolTip(text);
+        update();
+    }
+    QSize minimumSizeHint() const override { return {fontMetrics().averageCharWidth() * 12, QLabel::minimumSizeHint().height()}; }
+    QSize sizeHint() const override { return {fontMetrics().horizontalAdvance(full_) + 8, QLabel::sizeHint().height()}; }
+
+protected:
+    void paintEvent(QPaintEvent*) override {
+        QPainter p(this);
+        const QRect r = contentsRect();
+        p.drawText(r, Qt::AlignVCenter | Qt::AlignLeft, fontMetrics().elidedText(full_, Qt::ElideMiddle, r.width()));
+    }
+
+private:
+    QString full_;
+};
+
+}  // namespace
 
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent), doc_(new Document(this)), jobs_(new JobManager(this)), scheduler_(new Scheduler(doc_, jobs_, this)) {
@@ -54,6 +121,15 @@ MainWindow::MainWindow(QWidget* parent)
         return int(QMessageBox::warning(this, tr("Unsaved changes"), question,
                                         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save));
     };
+    askRestore = [this](const QString& question) {
+        QMessageBox box(QMessageBox::Question, tr("Restore unsaved work?"), question, QMessageBox::NoButton, this);
+        QPushButton* restore = box.addButton(tr("Restore"), QMessageBox::AcceptRole);
+        box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+        box.setDefaultButton(restore);
+        box.exec();
+        return box.clickedButton() == restore;
+    };
+    setRecoveryDirectory(Autosave::defaultDirectory());
 
     buildStatusBar();
     buildDocks();
@@ -71,17 +147,107 @@ MainWindow::MainWindow(QWidget* parent)
     });
 
     QSettings settings;
-    restoreGeometry(settings.value("window/geometry").toByteArray());
+    if (!settings.contains("window/geometry") || !restoreGeometry(settings.value("window/geometry").toByteArray())) resize(1400, 900);
     restoreState(settings.value("window/state").toByteArray());
-    if (!settings.contains("window/geometry")) resize(1400, 900);
+    fitToScreen();  // the saved size may come from a larger screen
 
     doc_->reset(Project{}, QString());  // the demo scene
     updateTitle();
 }
 
 MainWindow::~MainWindow() {
+    autosave_->stop();  // an orderly end: the user has been asked about unsaved changes
     jobs_->cancelAll();
     jobs_->waitForAll();
+}
+
+void MainWindow::fitToScreen() {
+    QScreen* screen = windowHandle() ? windowHandle()->screen() : QGuiApplication::primaryScreen();
+    if (!screen) return;
+    const QRect available = screen->availableGeometry();
+    // Before the first show the decorations are unknown: leave room for a title bar and borders.
+    const QMargins frame = isVisible() ? QMargins(geometry().left() - frameGeometry().left(), geometry().top() - frameGeometry().top(),
+                                                  frameGeometry().right() - geometry().right(),
+                                                  frameGeometry().bottom() - geometry().bottom())
+                                       : QMargins(4, 32, 4, 4);
+    if (isMaximized() || isFullScreen()) return;
+    const QSize room(available.width() - frame.left() - frame.right(), available.height() - frame.top() - frame.bottom());
+    const QSize fitted = size().boundedTo(room).expandedTo(minimumSizeHint().boundedTo(room));
+    if (fitted != size()) resize(fitted);
+    QRect outer(pos(), fitted + QSize(frame.left() + frame.right(), frame.top() + frame.bottom()));
+    if (outer.right() > available.right()) outer.moveRight(available.right());
+    if (outer.bottom() > available.bottom()) outer.moveBottom(available.bottom());
+    if (outer.left() < available.left()) outer.moveLeft(available.left());
+    if (outer.top() < available.top()) outer.moveTop(available.top());
+    if (outer.topLeft() != pos()) move(outer.topLeft());
+}
+
+void MainWindow::setRecoveryDirectory(const QString& dir) {
+    if (autosave_ && autosave_->running()) return;
+    delete autosave_;
+    autosave_ = new Autosave(doc_, dir, this);
+    connect(autosave_, &Autosave::failed, this, [this](const QString& m) { statusBar()->showMessage(m, 15000); });
+}
+
+bool MainWindow::startAutosave(int intervalMs) {
+    if (autosave_->start(intervalMs)) return true;
+    statusBar()->showMessage(autosave_->errorString(), 15000);
+    fprintf(stderr, "relievo: %s\n", qPrintable(autosave_->errorString()));
+    return false;
+}
+
+bool MainWindow::offerRecovery() {
+    if (batch_) return false;
+    const std::vector<Autosave::Recovery> found = autosave_->claimOrphans();
+    for (const Autosave::Recovery& r : found) {
+        const QString name = r.documentPath.isEmpty() ? tr("an untitled project") : QFileInfo(r.documentPath).fileName();
+        const QString question =
+            tr("Relievo did not end cleanly. Unsaved work on %1 was kept at %2.\n\nRestore it, or discard it for good?")
+                .arg(name, QLocale().toString(r.savedAt, QLocale::ShortFormat));
+        if (!askRestore(question)) {
+            autosave_->discard(r);
+            continue;
+        }
+        if (restoreFrom(r)) {
+            autosave_->release();  // any older ones wait for the next start
+            return true;
+        }
+    }
+    autosave_->release();
+    return false;
+}
+
+bool MainWindow::restoreRecovery() {
+    const std::vector<Autosave::Recovery> found = autosave_->claimOrphans();
+    if (found.empty()) {
+        showError(tr("There is no unsaved work to restore in '%1'").arg(autosave_->directory()));
+        return false;
+    }
+    const bool restored = restoreFrom(found.front());
+    autosave_->release();
+    return restored;
+}
+
+bool MainWindow::restoreFrom(const Autosave::Recovery& r) {
+    Project project;
+    try {
+        project = autosave_->load(r);
+    } catch (const std::exception& e) {
+        showError(tr("The unsaved work cannot be restored: %1").arg(QString::fromStdString(e.what())));
+        return false;
+    }
+    bool relocated = false;
+    if (!locateMissingInputs(project, r.file, relocated)) return false;
+    doc_->reset(project, r.documentPath);
+    doc_->markModified();  // restored work is unsaved work
+    // The work now lives in this session's copy; the old one goes once that is written. A
+    // session that does not autosave (--grab) leaves it for the next one.
+    if (autosave_->running() && autosave_->saveNow()) autosave_->discard(r);
+    const QString name = r.documentPath.isEmpty() ? tr("Untitled") : r.documentPath;
+    const QString message = tr("Restored the unsaved work on %1 (kept at %2)").arg(name, QLocale().toString(r.savedAt, QLocale::ShortFormat));
+    statusBar()->showMessage(message, 15000);
+    if (batch_) fprintf(stdout, "relievo: %s from '%s'\n", qPrintable(message), qPrintable(r.file));
+    return true;
 }
 
 bool MainWindow::modelReady() const { return scheduler_->scene() && scheduler_->ready(); }
@@ -91,12 +257,12 @@ void MainWindow::requestModel(const QString& text, const std::function<void(Proj
 }
 
 void MainWindow::buildStatusBar() {
-    fileLabel_ = new QLabel;
+    fileLabel_ = new ElidedLabel;
     sizeLabel_ = new QLabel;
     modeLabel_ = new QLabel;
     glLabel_ = new QLabel;
     jobLabel_ = new QLabel;
-    statusBar()->addWidget(fileLabel_);
+    statusBar()->addWidget(fileLabel_, 1);
     statusBar()->addWidget(sizeLabel_);
     statusBar()->addWidget(modeLabel_);
     statusBar()->addPermanentWidget(jobLabel_);
@@ -126,7 +292,7 @@ void MainWindow::buildDocks() {
     auto dock = [this](QWidget* w, const QString& title, const char* name, Qt::DockWidgetArea area) {
         auto* d = new QDockWidget(title, this);
         d->setObjectName(name);
-        d->setWidget(w);
+        d->setWidget(new DockScrollArea(w));
         d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable | QDockWidget::DockWidgetClosable);
         addDockWidget(area, d);
         return d;
@@ -143,38 +309,49 @@ void MainWindow::buildDocks() {
 
 void MainWindow::buildMenus() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
-    file->addAction(tr("&New"), QKeySequence::New, this, [this] {
+    // Explicit keys: without a desktop theme Qt's standard keys are partly empty (Save As is).
+    auto named = [](QAction* a, const char* name) {
+        a->setObjectName(QLatin1String(name));
+        return a;
+    };
+    named(file->addAction(tr("&New"), QKeySequence(Qt::CTRL | Qt::Key_N), this, [this] {
         if (maybeSave()) newProject();
-    });
-    file->addAction(tr("&Open…"), QKeySequence::Open, this, &MainWindow::open);
+    }), "actionNew");
+    named(file->addAction(tr("&Open…"), QKeySequence(Qt::CTRL | Qt::Key_O), this, &MainWindow::open), "actionOpen");
     recentMenu_ = file->addMenu(tr("Open &Recent"));
     rebuildRecentMenu();
     file->addSeparator();
     file->addAction(tr("Open &Depth Map…"), this, [this] { modelPanel_->chooseDepth(); });
     file->addAction(tr("Open &Colour Map…"), this, [this] { modelPanel_->chooseColor(); });
     file->addSeparator();
-    file->addAction(tr("&Save"), QKeySequence::Save, this, &MainWindow::save);
-    file->addAction(tr("Save &As…"), QKeySequence::SaveAs, this, &MainWindow::saveAs);
+    named(file->addAction(tr("&Save"), QKeySequence(Qt::CTRL | Qt::Key_S), this, &MainWindow::save), "actionSave");
+    named(file->addAction(tr("Save &As…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this, &MainWindow::saveAs), "actionSaveAs");
     file->addSeparator();
-    file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+    named(file->addAction(tr("&Quit"), QKeySequence(Qt::CTRL | Qt::Key_Q), this, &QWidget::close), "actionQuit");
 
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-    QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
-    undo->setShortcut(QKeySequence::Undo);
-    QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
-    redo->setShortcut(QKeySequence::Redo);
+    QAction* undo = named(doc_->undoStack()->createUndoAction(this, tr("&Undo")), "actionUndo");
+    undo->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Z));
+    QAction* redo = named(doc_->undoStack()->createRedoAction(this, tr("&Redo")), "actionRedo");
+    redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
     edit->addAction(undo);
     edit->addAction(redo);
 
     viewMenu_ = menuBar()->addMenu(tr("&View"));
     for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu_->addAction(d->toggleViewAction());
     viewMenu_->addSeparator();
-    QAction* light = viewMenu_->addAction(tr("&Light Mode"));
+    // Single keys for the view, wherever the focus is (a panel, a floating dock); a text field
+    // still takes its typed letters (Qt gives a focused editor the key first).
+    QAction* light = named(viewMenu_->addAction(tr("&Light Mode")), "actionLightMode");
     light->setCheckable(true);
-    light->setShortcut(Qt::Key_L);
+    light->setShortcut(QKeySequence(Qt::Key_L));
+    light->setShortcutContext(Qt::ApplicationShortcut);
+    light->setToolTip(tr("Left drag moves the light's direction, right drag and wheel its distance"));
     connect(light, &QAction::toggled, viewport_, &Viewport::setLightMode);
     connect(viewport_, &Viewport::lightModeChanged, light, &QAction::setChecked);
-    viewMenu_->addAction(tr("&Frame Model"), this, [this] { viewport_->frameModel(); });
+    QAction* frame = named(viewMenu_->addAction(tr("&Frame Model"), this, [this] { viewport_->frameModel(); }), "actionFrameModel");
+    frame->setShortcut(QKeySequence(Qt::Key_F));
+    frame->setShortcutContext(Qt::ApplicationShortcut);
     viewMenu_->addSeparator();
     viewMenu_->addAction(tr("&Reset Layout"), this, &MainWindow::resetLayout);
 
@@ -203,7 +380,7 @@ void MainWindow::updateTitle() {
     const QString name = path.isEmpty() ? tr("Untitled") : QFileInfo(path).fileName();
     setWindowTitle(QStringLiteral("%1[*] — Relievo").arg(name));
     setWindowModified(doc_->isModified());
-    fileLabel_->setText(path.isEmpty() ? tr("Unsaved project") : path);
+    static_cast<ElidedLabel*>(fileLabel_)->setFullText(path.isEmpty() ? tr("Unsaved project") : path);
 }
 
 void MainWindow::newProject() { doc_->reset(Project{}, QString()); }
@@ -229,12 +406,22 @@ bool MainWindow::openProject(const QString& path) {
         showError(QString::fromStdString(e.what()));
         return false;
     }
-    // Images that moved: ask where they are now rather than failing.
     bool relocated = false;
+    if (!locateMissingInputs(project, path, relocated)) return false;
+    doc_->reset(project, QFileInfo(path).absoluteFilePath());
+    if (relocated) doc_->markModified();  // the new locations are worth saving
+    if (!property("quietErrors").toBool()) addRecent(QFileInfo(path).absoluteFilePath());  // not for --grab
+    return true;
+}
+
+void MainWindow::openImage(const QString& path) { modelPanel_->setFiles(path, QString()); }
+
+bool MainWindow::locateMissingInputs(Project& project, const QString& describedAs, bool& relocated) {
+    // Images that moved: ask where they are now rather than failing.
     for (const MissingInput& m : missingInputs(project)) {
         const QString found = askForMovedFile(QString::fromStdString(m.role), QString::fromStdString(m.path));
         if (found.isEmpty()) {
-            showError(tr("'%1': its %2 image '%3' was not found").arg(path, QString::fromStdString(m.role), QString::fromStdString(m.path)));
+            showError(tr("'%1': its %2 image '%3' was not found").arg(describedAs, QString::fromStdString(m.role), QString::fromStdString(m.path)));
             return false;
         }
         const std::string abs = QFileInfo(found).absoluteFilePath().toStdString();
@@ -247,9 +434,6 @@ bool MainWindow::openProject(const QString& path) {
         else project.model.reliefPath = abs;
         relocated = true;
     }
-    doc_->reset(project, QFileInfo(path).absoluteFilePath());
-    if (relocated) doc_->markModified();  // the new locations are worth saving
-    if (!property("quietErrors").toBool()) addRecent(QFileInfo(path).absoluteFilePath());  // not for --grab
     return true;
 }
 
@@ -309,6 +493,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     settings.setValue("window/geometry", saveGeometry());
     settings.setValue("window/state", saveState());
     jobs_->cancelAll();
+    autosave_->stop();  // a clean end: nothing to recover
     e->accept();
 }
 

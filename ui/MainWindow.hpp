@@ -1,8 +1,11 @@
 #pragma once
 // The studio's main window: the chrome around the pipeline. The viewport, the dock panels,
 // menus, the project's life cycle (New, Open, Save, Save As, recent projects,
-// Save/Discard/Cancel), drops, the status bar. What to build and when is the Scheduler's.
+// Save/Discard/Cancel), drops, the status bar, crash recovery (Autosave). What to build and
+// when is the Scheduler's. Every dock's panel sits in a scroll area, so the window works at
+// 1280×720 and never grows by itself.
 #include "core/project/Project.hpp"
+#include "ui/Autosave.hpp"
 
 #include <functional>
 
@@ -32,6 +35,8 @@ public:
 
     // Opens a project; returns false (after telling the user) when it cannot.
     bool openProject(const QString& path);
+    // An image becomes the depth map (loaded in the background), as when dropped on the window.
+    void openImage(const QString& path);
     bool saveProjectAs(const QString& path);
     void newProject();
     // Every product the project asks for is shown (or failed) and no job runs.
@@ -44,12 +49,28 @@ public:
     // picture cannot be written, or `timeoutMs` passes first.
     void grabWhenReadyAndQuit(const QString& path, int timeoutMs = 120000);
     void resetLayout();
+    // Shrinks and moves the window so that it fits the available area of its screen.
+    void fitToScreen();
+
+    // Crash recovery. startAutosave: a recovery copy every `intervalMs` while there are unsaved
+    // changes (main() starts it; a window made by a test does not autosave unless asked).
+    Autosave* autosave() const { return autosave_; }
+    // Before startAutosave only: where the recovery copies go (default Autosave::defaultDirectory()).
+    void setRecoveryDirectory(const QString& dir);
+    bool startAutosave(int intervalMs = Autosave::defaultIntervalMs);
+    // The work of sessions that did not end cleanly: asks Restore or Discard for each (newest
+    // first) until one is restored; true when one was. In batch mode it asks nothing and leaves them.
+    bool offerRecovery();
+    // Restores the newest one without asking (--restore-recovery); false (after saying why) when
+    // there is none or it cannot be read.
+    bool restoreRecovery();
     // Scheduler::requestModel: loads in the background, commits to the document once loaded.
     void requestModel(const QString& text, const std::function<void(Project&)>& change);
 
     // Where dialogs would ask the user; tests replace them.
     std::function<QString(const QString& role, const QString& missingPath)> askForMovedFile;
     std::function<int(const QString& question)> askSaveDiscardCancel;  // QMessageBox::StandardButton
+    std::function<bool(const QString& question)> askRestore;            // true: Restore, false: Discard
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -69,6 +90,9 @@ private:
     void addRecent(const QString& path);
     void rebuildRecentMenu();
     void showError(const QString& message);
+    // Inputs that moved: asks where they are now (batch mode: an error naming `describedAs`).
+    bool locateMissingInputs(Project& project, const QString& describedAs, bool& relocated);
+    bool restoreFrom(const Autosave::Recovery& r);
 
     Document* doc_;
     JobManager* jobs_;
@@ -77,6 +101,7 @@ private:
     ModelPanel* modelPanel_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QMenu* viewMenu_ = nullptr;
+    Autosave* autosave_ = nullptr;
     QLabel *fileLabel_, *sizeLabel_, *glLabel_, *jobLabel_, *modeLabel_;
     QByteArray defaultState_;
 };

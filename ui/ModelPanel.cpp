@@ -1,56 +1,157 @@
 #include "ui/ModelPanel.hpp"
 
+#include "core/cones/ConeMap.hpp"
 #include "ui/Document.hpp"
 #include "ui/FileDropEdit.hpp"
 #include "ui/ParameterControls.hpp"
 #include "ui/Scheduler.hpp"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QFutureWatcher>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSignalBlocker>
 #include <QToolButton>
+#include <QtConcurrent>
 
 namespace relievo::ui {
 
 namespace {
-const char* imageFilter() {
-    return QT_TRANSLATE_NOOP("Relievo", "Images (*.png *.tif *.tiff *.exr *.hdr *.jpg *.jpeg *.pgm *.ppm);;All files (*)");
-}
+
 QPixmap thumb(const QImage& img) { return QPixmap::fromImage(img.scaled(72, 72, Qt::KeepAspectRatio, Qt::SmoothTransformation)); }
+
+// "RGBA, 8-bit, 1024 × 1024 (targa)"
+QString layoutText(const ImageInfo& info) {
+    QStringList names;
+    bool letters = true;
+    for (int c = 0; c < info.channels; ++c) {
+        const QString n = c < int(info.channelNames.size()) ? QString::fromStdString(info.channelNames[std::size_t(c)]) : QString();
+        letters = letters && n.size() == 1;
+        names << n;
+    }
+    QString channels;
+    if (letters) channels = names.join(QString());
+    else if (names.join(QString()).isEmpty()) channels = ModelPanel::tr("%n channel(s)", "", info.channels);
+    else channels = names.join(QStringLiteral(", "));
+    const QString bits = info.isFloat ? ModelPanel::tr("%1-bit float").arg(info.bitsPerChannel)
+                                      : ModelPanel::tr("%1-bit").arg(info.bitsPerChannel);
+    QString text = QStringLiteral("%1, %2, %3 × %4").arg(channels, bits).arg(info.width).arg(info.height);
+    if (!info.formatName.empty()) text += QStringLiteral(" (%1)").arg(QString::fromStdString(info.formatName));
+    return text;
+}
+
 }  // namespace
+
+std::pair<QString, QString> depthAndColour(const QStringList& files) {
+    if (files.isEmpty()) return {};
+    if (files.size() == 1) return {files[0], QString()};
+    static const QRegularExpression colourName(QStringLiteral("colou?r|albedo|diffuse|basecolou?r|rgb"),
+                                               QRegularExpression::CaseInsensitiveOption);
+    static const QRegularExpression depthName(QStringLiteral("depth|height|disp"), QRegularExpression::CaseInsensitiveOption);
+    auto says = [](const QRegularExpression& re, const QString& f) { return re.match(QFileInfo(f).completeBaseName()).hasMatch(); };
+    const QString a = files[0], b = files[1];
+    if ((says(colourName, a) && !says(colourName, b)) || (says(depthName, b) && !says(depthName, a))) return {b, a};
+    return {a, b};
+}
 
 ModelPanel::ModelPanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     : QWidget(parent), doc_(doc), scheduler_(scheduler), controls_(new ParameterControls(doc, this)) {
+    askForFiles = [this](const QString& title, const QString& filter, bool several) {
+        if (several) return QFileDialog::getOpenFileNames(this, title, QString(), filter);
+        const QString f = QFileDialog::getOpenFileName(this, title, QString(), filter);
+        return f.isEmpty() ? QStringList() : QStringList{f};
+    };
+
     auto* form = new QFormLayout;
-    auto row = [&](FileDropEdit*& edit, const QString& tip, void (ModelPanel::*choose)()) {
+    auto row = [&](FileDropEdit*& edit, QToolButton*& clear, const char* name, const QString& tip, void (ModelPanel::*choose)(),
+                   void (ModelPanel::*clearIt)()) {
         auto* box = new QHBoxLayout;
         edit = new FileDropEdit;
+        edit->setObjectName(QStringLiteral("%1Edit").arg(QLatin1String(name)));
         edit->setToolTip(tip);
         auto* browse = new QToolButton;
         browse->setText(QStringLiteral("…"));
         browse->setToolTip(tr("Choose a file"));
+        clear = new QToolButton;
+        clear->setObjectName(QStringLiteral("%1Clear").arg(QLatin1String(name)));
+        clear->setText(QStringLiteral("×"));
+        clear->setToolTip(tr("Clear (undoable)"));
         box->addWidget(edit);
         box->addWidget(browse);
+        box->addWidget(clear);
         connect(browse, &QToolButton::clicked, this, choose);
+        connect(clear, &QToolButton::clicked, this, clearIt);
+        connect(edit, &FileDropEdit::dropRefused, this, [this](const QString& m) {
+            showNotice(m);
+            emit message(m);
+        });
         return box;
     };
-    form->addRow(tr("Depth map"), row(depth_, tr("0 = top surface, 1 = deepest point"), &ModelPanel::chooseDepth));
-    form->addRow(tr("Colour map"), row(color_, tr("Albedo; pure yellow marks pixels with no data"), &ModelPanel::chooseColor));
-    form->addRow(tr("Cone map"), row(cone_, tr("An exported cone map (relievo-cli conemap); otherwise computed when a cone method is chosen"),
-                                     &ModelPanel::chooseConeMap));
+    form->addRow(tr("Depth map"), row(depth_, clearDepth_, "depth",
+                                      tr("0 = top surface, 1 = deepest point; drop a depth map, or a depth map with its colour map"),
+                                      &ModelPanel::chooseDepth, &ModelPanel::clearDepth));
+    depth_->setMaxFiles(2);
+
+    auto* channelRow = new QHBoxLayout;
+    channel_ = new QComboBox;
+    channel_->setObjectName(QStringLiteral("channelBox"));
+    channel_->setToolTip(tr("The channel of the depth file that holds depth (heights in alpha: A)"));
+    layout_ = new QLabel;
+    layout_->setObjectName(QStringLiteral("channelLayout"));
+    layout_->setWordWrap(true);
+    layout_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    channelRow->addWidget(channel_);
+    channelRow->addWidget(layout_, 1);
+    form->addRow(tr("Channel"), channelRow);
+
+    form->addRow(tr("Colour map"), row(color_, clearColor_, "color", tr("Albedo; pure yellow marks pixels with no data"),
+                                       &ModelPanel::chooseColor, &ModelPanel::clearColor));
+    form->addRow(tr("Cone map"), row(cone_, clearCone_, "cone",
+                                     tr("An exported cone map (relievo-cli conemap); otherwise computed when a cone method is chosen"),
+                                     &ModelPanel::chooseConeMap, &ModelPanel::clearConeMap));
+    auto* coneRow = new QHBoxLayout;
+    coneState_ = new QLabel;
+    coneState_->setObjectName(QStringLiteral("coneState"));
+    coneState_->setWordWrap(true);
+    computeCones_ = new QPushButton(tr("Compute"));
+    computeCones_->setObjectName(QStringLiteral("computeCones"));
+    computeCones_->setToolTip(tr("Compute the cone maps that were cancelled or failed"));
+    coneRow->addWidget(coneState_, 1);
+    coneRow->addWidget(computeCones_);
+    form->addRow(QString(), coneRow);
+
+    notice_ = new QLabel;
+    notice_->setObjectName(QStringLiteral("modelNotice"));
+    notice_->setWordWrap(true);
+    notice_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    notice_->setStyleSheet(QStringLiteral("color: #c0392b"));
+    notice_->hide();
+    form->addRow(notice_);
+
     connect(cone_, &FileDropEdit::fileDropped, this, [this](const QString& f) {
         const std::string abs = QFileInfo(f).absoluteFilePath().toStdString();
         scheduler_->requestModel(tr("Open cone map"), [abs](Project& p) { p.model.conePath = abs; });
     });
-    connect(depth_, &FileDropEdit::fileDropped, this, &ModelPanel::setDepthFile);
+    connect(depth_, &FileDropEdit::filesDropped, this, &ModelPanel::takeDrop);
     connect(color_, &FileDropEdit::fileDropped, this, &ModelPanel::setColorFile);
+    connect(channel_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        if (i >= 0) setChannel(channel_->itemData(i).toString());
+    });
+    connect(computeCones_, &QPushButton::clicked, this, [this] {
+        for (ConeKind k : {ConeKind::Relaxed, ConeKind::Conservative}) {
+            const ProductState s = scheduler_->coneState(k);
+            if (s == ProductState::Cancelled || s == ProductState::Failed) scheduler_->compute(coneJob(k));
+        }
+    });
+
     auto* demo = new QPushButton(tr("Use the demo wall"));
     connect(demo, &QPushButton::clicked, this, [this] {
         scheduler_->requestModel(tr("Use demo scene"), [](Project& p) { p.model = ModelInputs{}; });
@@ -58,6 +159,8 @@ ModelPanel::ModelPanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     form->addRow(QString(), demo);
     invert_ = new QCheckBox(tr("Invert (white is high)"));
     normalise_ = new QCheckBox(tr("Normalise min..max to 0..1"));
+    invert_->setObjectName(QStringLiteral("invertBox"));
+    normalise_->setObjectName(QStringLiteral("normaliseBox"));
     QDoubleSpinBox* depthScale = controls_->real(Param::DepthScale);
     depthScale->setToolTip(tr("Depth of the relief volume in plane widths"));
     form->addRow(QString(), invert_);
@@ -92,52 +195,189 @@ ModelPanel::ModelPanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     connect(normalise_, &QCheckBox::toggled, this, [this](bool on) {
         scheduler_->requestModel(tr("Normalise depth"), [on](Project& p) { p.model.normalise = on; });
     });
-    controls_->onChange({Param::ModelDemo, Param::DepthPath, Param::ColorPath, Param::ConePath, Param::Invert, Param::Normalise},
-                        [this] {
-                            const ModelInputs& m = doc_->project().model;
-                            const QSignalBlocker b1(invert_), b2(normalise_);
-                            depth_->setText(m.demo ? tr("(demo wall)") : QString::fromStdString(m.depthPath));
-                            color_->setText(m.demo ? tr("(demo wall)") : QString::fromStdString(m.colorPath));
-                            cone_->setText(QString::fromStdString(m.conePath));
-                            invert_->setChecked(m.invert);
-                            normalise_->setChecked(m.normalise);
-                        });
-    // A request that did not reach the document: show the document's values again.
+    controls_->onChange({Param::ModelDemo, Param::DepthPath, Param::ColorPath, Param::ConePath, Param::Invert, Param::Normalise,
+                         Param::Channel},
+                        [this] { showInputs(); });
+    connect(scheduler_, &Scheduler::requestFailed, this, [this](const QString& m) { showNotice(tr("Not loaded: %1").arg(m)); });
+    // A request that did not reach the document: show the document's values again (and the
+    // channels of the file that failed, for a colour image to be read by one channel).
     connect(scheduler_, &Scheduler::requestEnded, this, [this](bool committed) {
-        if (!committed) controls_->refreshAll();
+        if (committed) showNotice(QString());
+        else controls_->refreshAll();
+        showInputs();
     });
     connect(scheduler_, &Scheduler::modelChanged, this, &ModelPanel::showModel);
     connect(scheduler_, &Scheduler::conesChanged, this, &ModelPanel::showCones);
     connect(scheduler_, &Scheduler::sceneChanged, this, &ModelPanel::showCones);
+    connect(scheduler_, &Scheduler::productStateChanged, this, &ModelPanel::showCones);
+    // Which cone maps are needed follows the methods shown (a camera move changes nothing here).
+    connect(doc_, &Document::changed, this, [this](const ChangeSet& c) {
+        if (c.touches(Product::Cones)) showCones();
+    });
     controls_->refreshAll();
     showModel();
     showCones();
+}
+
+void ModelPanel::showInputs() {
+    const ModelInputs& m = doc_->project().model;
+    const QSignalBlocker b1(invert_), b2(normalise_);
+    depth_->setText(m.demo ? tr("(demo wall)") : QString::fromStdString(m.depthPath));
+    color_->setText(m.demo ? tr("(demo wall)") : QString::fromStdString(m.colorPath));
+    cone_->setText(QString::fromStdString(m.conePath));
+    clearDepth_->setEnabled(!m.demo);
+    clearColor_->setEnabled(!m.demo && !m.colorPath.empty());
+    clearCone_->setEnabled(!m.conePath.empty());
+    invert_->setChecked(m.invert);
+    normalise_->setChecked(m.normalise);
+    probeChannelFile();
+}
+
+QString ModelPanel::channelFile() const {
+    if (const auto& f = scheduler_->failedRequest(); f && !f->demo && !f->depthPath.empty()) return QString::fromStdString(f->depthPath);
+    const ModelInputs& m = doc_->project().model;
+    return m.demo ? QString() : QString::fromStdString(m.depthPath);
+}
+
+QString ModelPanel::notice() const { return notice_->text(); }
+
+void ModelPanel::showNotice(const QString& text) {
+    notice_->setText(text);
+    notice_->setVisible(!text.isEmpty());
+}
+
+// Reads the header of the channel box's file on the pool (a file on a slow disk must not stop
+// the window), then lists its channels.
+void ModelPanel::probeChannelFile() {
+    const QString path = channelFile();
+    const int generation = ++probeGeneration_;
+    if (path.isEmpty()) {
+        probe_ = Probe{};
+        showChannels();
+        return;
+    }
+    if (path == probe_.path) showChannels();  // meanwhile (the file may have changed: read again)
+    auto* watcher = new QFutureWatcher<Probe>(this);
+    connect(watcher, &QFutureWatcher<Probe>::finished, this, [this, watcher, generation] {
+        if (generation == probeGeneration_) {
+            probe_ = watcher->result();
+            showChannels();
+        }
+        watcher->deleteLater();
+    });
+    watcher->setFuture(QtConcurrent::run([path] {
+        Probe p;
+        p.path = path;
+        try {
+            p.info = probeImage(path.toStdString());
+        } catch (const std::exception& e) {
+            p.error = QString::fromStdString(e.what());
+        }
+        return p;
+    }));
+}
+
+void ModelPanel::showChannels() {
+    const QString path = channelFile();
+    const auto& failed = scheduler_->failedRequest();
+    const bool fromFailed = failed && QString::fromStdString(failed->depthPath) == path;
+    const QString current = QString::fromStdString(fromFailed ? failed->channel : doc_->project().model.channel);
+    const QSignalBlocker block(channel_);
+    channel_->clear();
+    channel_->addItem(tr("Auto"), QString());
+    channel_->setItemData(0, tr("One channel, grey + alpha, or RGB with equal channels"), Qt::ToolTipRole);
+    const bool known = probe_.path == path && probe_.info;
+    if (known) {
+        const ImageInfo& info = *probe_.info;
+        for (int c = 0; c < info.channels; ++c) {
+            QString name = c < int(info.channelNames.size()) ? QString::fromStdString(info.channelNames[std::size_t(c)]) : QString();
+            if (name.isEmpty()) name = QString::number(c);
+            channel_->addItem(name, name);
+        }
+    }
+    if (!current.isEmpty() && channel_->findData(current) < 0)
+        channel_->addItem(known ? tr("%1 (not in this file)").arg(current) : current, current);
+    channel_->setCurrentIndex(std::max(0, channel_->findData(current)));
+    channel_->setEnabled(!path.isEmpty());
+
+    QString text;
+    if (path.isEmpty()) text = tr("(demo wall)");
+    else if (probe_.path != path) text = tr("reading…");
+    else text = probe_.info ? layoutText(*probe_.info) : probe_.error;
+    if (fromFailed && !path.isEmpty()) text = tr("%1 (not loaded): %2").arg(QFileInfo(path).fileName(), text);
+    layout_->setText(text);
 }
 
 void ModelPanel::showModel() {
     const auto m = scheduler_->model();
     if (!m) return;
     depthThumb_->setPixmap(thumb(m->depthThumb));
-    if (m->colorThumb.isNull()) colorThumb_->setText(tr("no colour"));
-    else colorThumb_->setPixmap(thumb(m->colorThumb));
+    if (m->colorThumb.isNull()) {
+        colorThumb_->setPixmap(QPixmap());
+        colorThumb_->setText(tr("no colour"));
+    } else {
+        colorThumb_->setPixmap(thumb(m->colorThumb));
+    }
     info_->setText(m->info);
 }
 
 void ModelPanel::showCones() {
     auto c = scheduler_->cone(ConeKind::Relaxed);
     if (!c) c = scheduler_->cone(ConeKind::Conservative);
-    if (!c || c->thumb.isNull()) coneThumb_->setText(tr("no cones"));
-    else coneThumb_->setPixmap(thumb(c->thumb));
+    if (!c || c->thumb.isNull()) {
+        coneThumb_->setPixmap(QPixmap());
+        coneThumb_->setText(tr("no cones"));
+    } else {
+        coneThumb_->setPixmap(thumb(c->thumb));
+    }
+
+    QStringList lines;
+    bool stopped = false;
+    for (ConeKind k : {ConeKind::Relaxed, ConeKind::Conservative}) {
+        const QString kind = QString::fromUtf8(coneKindName(k));
+        switch (scheduler_->coneState(k)) {
+        case ProductState::NotNeeded: break;
+        case ProductState::Waiting: lines << tr("%1: waits for the model").arg(kind); break;
+        case ProductState::Running: lines << tr("%1: computing…").arg(kind); break;
+        case ProductState::Ready: {
+            const auto r = scheduler_->cone(k);
+            lines << (r && r->product.fromExportedFile ? tr("%1: from the cone map file").arg(kind)
+                      : r && r->product.fromCache     ? tr("%1: ready (from the cache)").arg(kind)
+                                                      : tr("%1: ready").arg(kind));
+            break;
+        }
+        case ProductState::Cancelled:
+            lines << tr("%1: cone map cancelled — interval shown").arg(kind);
+            stopped = true;
+            break;
+        case ProductState::Failed:
+            lines << tr("%1: cone map failed: %2").arg(kind, scheduler_->failure(coneJob(k)));
+            stopped = true;
+            break;
+        }
+    }
+    coneState_->setText(lines.isEmpty() ? tr("computed when a cone method is shown") : lines.join('\n'));
+    computeCones_->setEnabled(stopped);
 }
 
 void ModelPanel::chooseDepth() {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Depth map"), QString(), tr(imageFilter()));
-    if (!f.isEmpty()) setDepthFile(f);
+    const QStringList files = askForFiles(tr("Depth map (or a depth map and its colour map)"), imageFileFilter(), true);
+    if (files.size() > 2) {
+        showNotice(tr("Not taken: %n files were chosen; choose a depth map, or a depth map and its colour map.", "",
+                      int(files.size())));
+        return;
+    }
+    if (!files.isEmpty()) takeDrop(files);
+}
+
+void ModelPanel::takeDrop(const QStringList& files) {
+    const auto [depth, colour] = depthAndColour(files);
+    if (!depth.isEmpty()) setFiles(depth, colour);
 }
 
 void ModelPanel::chooseColor() {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Colour map"), QString(), tr(imageFilter()));
-    if (!f.isEmpty()) setColorFile(f);
+    const QStringList f = askForFiles(tr("Colour map"), imageFileFilter(), false);
+    if (!f.isEmpty()) setColorFile(f.front());
 }
 
 void ModelPanel::setDepthFile(const QString& path) { setFiles(path, QString()); }
@@ -145,28 +385,55 @@ void ModelPanel::setDepthFile(const QString& path) { setFiles(path, QString()); 
 void ModelPanel::setFiles(const QString& depthPath, const QString& colorPath) {
     const std::string depth = QFileInfo(depthPath).absoluteFilePath().toStdString();
     const std::string color = colorPath.isEmpty() ? std::string() : QFileInfo(colorPath).absoluteFilePath().toStdString();
+    showNotice(QString());
     scheduler_->requestModel(color.empty() ? tr("Open depth map") : tr("Open depth and colour maps"), [depth, color](Project& p) {
-        if (p.model.demo) p.model.colorPath.clear();
+        // A new depth map starts afresh: the previous one's colour, normal and cone maps, its
+        // inversion and channel belong to it. The same file again keeps them (a reload).
+        if (p.model.demo || p.model.depthPath != depth) p.model = ModelInputs{};
         p.model.demo = false;
         p.model.depthPath = depth;
-        p.model.reliefPath.clear();
         if (!color.empty()) p.model.colorPath = color;
     });
 }
 
 void ModelPanel::setColorFile(const QString& path) {
     if (doc_->project().model.demo) {
-        QMessageBox::information(this, tr("Colour map"), tr("Open a depth map first: the colour map goes with it."));
+        showNotice(tr("Open a depth map first: the colour map goes with it."));
+        emit message(notice());
         return;
     }
     const std::string abs = QFileInfo(path).absoluteFilePath().toStdString();
     scheduler_->requestModel(tr("Open colour map"), [abs](Project& p) { p.model.colorPath = abs; });
 }
 
+void ModelPanel::setChannel(const QString& channel) {
+    const std::optional<ModelInputs> failed = scheduler_->failedRequest();  // read before the request clears it
+    const std::string c = channel.toStdString();
+    scheduler_->requestModel(tr("Depth channel"), [failed, c](Project& p) {
+        if (failed) p.model = *failed;  // the file that could not be read without a channel
+        p.model.channel = c;
+    });
+}
+
+void ModelPanel::clearDepth() {
+    scheduler_->requestModel(tr("Clear depth map"), [](Project& p) {
+        if (p.model.reliefPath.empty()) p.model = ModelInputs{};  // nothing else gives depth: the demo wall
+        else p.model.depthPath.clear();                          // the relief texture's depth
+    });
+}
+
+void ModelPanel::clearColor() {
+    scheduler_->requestModel(tr("Clear colour map"), [](Project& p) { p.model.colorPath.clear(); });
+}
+
+void ModelPanel::clearConeMap() {
+    scheduler_->requestModel(tr("Clear cone map"), [](Project& p) { p.model.conePath.clear(); });
+}
+
 void ModelPanel::chooseConeMap() {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Cone map"), QString(), tr("Cone maps (*.exr)"));
+    const QStringList f = askForFiles(tr("Cone map"), tr("Cone maps (*.exr);;All files (*)"), false);
     if (f.isEmpty()) return;
-    const std::string abs = QFileInfo(f).absoluteFilePath().toStdString();
+    const std::string abs = QFileInfo(f.front()).absoluteFilePath().toStdString();
     scheduler_->requestModel(tr("Open cone map"), [abs](Project& p) { p.model.conePath = abs; });
 }
 

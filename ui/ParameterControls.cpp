@@ -16,6 +16,17 @@ namespace relievo::ui {
 
 QString parameterLabel(Param id) { return QCoreApplication::translate("relievo::Parameters", parameter(id).label); }
 
+QString parameterToolTip(Param id) {
+    const Parameter& p = parameter(id);
+    if (p.kind != ParamKind::Int && p.kind != ParamKind::Real) return parameterLabel(id);
+    const QString unit = QString::fromUtf8(p.suffix).trimmed();
+    return QCoreApplication::translate("relievo::Parameters", "%1: %2 to %3%4")
+        .arg(parameterLabel(id))
+        .arg(p.uiMin, 0, 'g', 6)
+        .arg(p.uiMax, 0, 'g', 6)
+        .arg(unit.isEmpty() ? QString() : QStringLiteral(" ") + unit);
+}
+
 ParameterControls::ParameterControls(Document* doc, QWidget* owner) : QObject(owner), doc_(doc) {
     connect(doc_, &Document::changed, this, &ParameterControls::apply);
 }
@@ -29,7 +40,7 @@ QDoubleSpinBox* ParameterControls::real(Param id, bool wrapDegrees) {
     s->setSuffix(QString::fromUtf8(prm.suffix));
     s->setKeyboardTracking(false);
     s->setWrapping(wrapDegrees);
-    s->setToolTip(parameterLabel(id));
+    s->setToolTip(parameterToolTip(id));
     connect(s, &QDoubleSpinBox::valueChanged, this, [this, id](double v) { doc_->setParameter(id, v); });
     onChange({id}, [this, s, &prm, wrapDegrees] {
         const QSignalBlocker block(s);
@@ -45,6 +56,7 @@ QSpinBox* ParameterControls::integer(Param id) {
     s->setRange(int(prm.uiMin), int(prm.uiMax));
     s->setSuffix(QString::fromUtf8(prm.suffix));
     s->setKeyboardTracking(false);
+    s->setToolTip(parameterToolTip(id));
     connect(s, &QSpinBox::valueChanged, this, [this, id](int v) { doc_->setParameter(id, v); });
     onChange({id}, [this, s, &prm] {
         const QSignalBlocker block(s);
@@ -56,6 +68,7 @@ QSpinBox* ParameterControls::integer(Param id) {
 QCheckBox* ParameterControls::check(Param id, const QString& text) {
     const Parameter& prm = parameter(id);
     auto* c = new QCheckBox(text);
+    c->setToolTip(parameterToolTip(id));
     connect(c, &QCheckBox::toggled, this, [this, id](bool on) { doc_->setParameter(id, on ? 1.0 : 0.0); });
     onChange({id}, [this, c, &prm] {
         const QSignalBlocker block(c);
@@ -67,6 +80,7 @@ QCheckBox* ParameterControls::check(Param id, const QString& text) {
 QComboBox* ParameterControls::combo(Param id) {
     const Parameter& prm = parameter(id);
     auto* c = new QComboBox;
+    c->setToolTip(parameterToolTip(id));
     for (const EnumChoice& e : prm.choices->choices)
         c->addItem(QCoreApplication::translate("relievo::Parameters", e.label), e.value);
     connect(c, &QComboBox::currentIndexChanged, this, [this, c, id](int i) {

@@ -2,8 +2,9 @@
 // Controls made from the parameter table (core/project/Parameters.hpp) and bound to the
 // document: a control takes its range, step, decimals and unit from its parameter, shows the
 // document's value, and edits it through Document::setParameter (the table's label names the
-// undo step, its undo id merges a drag into one step). apply() refreshes only the controls whose
-// parameters a change set names, so a panel does no work for edits that do not concern it.
+// undo step, its undo id merges a drag into one step), and has a tooltip. apply() refreshes
+// only the controls whose parameters a change set names, so a panel does no work for edits
+// that do not concern it.
 #include "core/project/Parameters.hpp"
 
 #include <QObject>
@@ -25,6 +26,9 @@ class Document;
 
 // The table's label, translated.
 QString parameterLabel(Param id);
+// The controls' default tooltip: the label, and for numbers the control's range and unit
+// (panels replace it where a sentence says more).
+QString parameterToolTip(Param id);
 
 class ParameterControls : public QObject {
     Q_OBJECT

@@ -31,12 +31,18 @@ ProbePanel::ProbePanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     auto* layout = new QVBoxLayout;
     auto* env = new QGroupBox(tr("Environment"));
     auto* ef = new QFormLayout;
-    ef->addRow(tr("Lighting"), controls_->combo(Param::LightingMode));
-    auto fileRow = [&](Param id, const QString& title, const QString& filter, std::function<void(Project&, const std::string&)> set) {
+    QComboBox* lighting = controls_->combo(Param::LightingMode);
+    lighting->setToolTip(tr("Point light: the single light below. Probe lights: the probe's median-cut lights, with soft "
+                            "self-shadows. SH9 irradiance: fast, unshadowed."));
+    ef->addRow(tr("Lighting"), lighting);
+    auto fileRow = [&](Param id, const QString& title, const QString& filter, const QString& tip,
+                       std::function<void(Project&, const std::string&)> set) {
         auto* box = new QHBoxLayout;
         auto* edit = new FileDropEdit;
+        edit->setToolTip(tip);
         auto* browse = new QToolButton;
         browse->setText(QStringLiteral("…"));
+        browse->setToolTip(tr("Choose a file"));
         box->addWidget(edit);
         box->addWidget(browse);
         auto apply = [this, title, set](const QString& f) {
@@ -52,6 +58,8 @@ ProbePanel::ProbePanel(Document* doc, Scheduler* scheduler, QWidget* parent)
         return box;
     };
     ef->addRow(tr("Probe"), fileRow(Param::ProbePath, tr("Open probe"), tr("HDR probes (*.exr *.hdr *.tif *.tiff)"),
+                                    tr("A latitude-longitude HDR probe (EXR, .hdr, float TIFF), twice as wide as tall; "
+                                       "drop one here"),
                                     [](Project& p, const std::string& f) {
                                         p.probe.probePath = f;
                                         p.probe.demoSky = false;
@@ -60,6 +68,7 @@ ProbePanel::ProbePanel(Document* doc, Scheduler* scheduler, QWidget* parent)
                                     }));
     // The demo sky also picks the light-set mode, so it is not a plain bound check box.
     auto* demoSky = new QCheckBox(tr("Demo sky (drag the sun on the preview)"));
+    demoSky->setToolTip(tr("A procedural clear sky instead of a probe file; place its sun below or by dragging on the preview"));
     connect(demoSky, &QCheckBox::toggled, this, [this](bool on) {
         doc_->edit(on ? tr("Demo sky") : tr("No demo sky"), [on](Project& p) {
             p.probe.demoSky = on;
@@ -74,6 +83,9 @@ ProbePanel::ProbePanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     QDoubleSpinBox* sunAz = controls_->real(Param::SunAzimuth);
     QDoubleSpinBox* sunEl = controls_->real(Param::SunElevation);
     QDoubleSpinBox* turbidity = controls_->real(Param::Turbidity);
+    sunAz->setToolTip(tr("Demo sky: the sun's azimuth"));
+    sunEl->setToolTip(tr("Demo sky: the sun's elevation above the horizon"));
+    turbidity->setToolTip(tr("Demo sky: haze (2 clear, 10 hazy)"));
     ef->addRow(tr("Sun azimuth"), sunAz);
     ef->addRow(tr("Sun elevation"), sunEl);
     ef->addRow(tr("Turbidity"), turbidity);
@@ -84,24 +96,48 @@ ProbePanel::ProbePanel(Document* doc, Scheduler* scheduler, QWidget* parent)
         for (QWidget* w : std::initializer_list<QWidget*>{sunAz, sunEl, turbidity}) w->setEnabled(on);
     });
     ef->addRow(tr("Light set"), fileRow(Param::LightSetPath, tr("Open light set"), tr("Light sets (*.json *.exr)"),
+                                        tr("A saved light set (relievo-cli lights) used instead of sampling the probe"),
                                         [](Project& p, const std::string& f) {
                                             p.probe.lightSetPath = f;
                                             if (p.render.lighting == LightingMode::PointLight) p.render.lighting = LightingMode::LightSet;
                                         }));
     QSpinBox* count = controls_->integer(Param::LightCount);
+    count->setToolTip(tr("How many median-cut lights the probe is sampled into (computed in the background)"));
     ef->addRow(tr("Lights"), count);
     controls_->onChange({Param::LightSetPath}, [this, count] { count->setEnabled(doc_->project().probe.lightSetPath.empty()); });
-    ef->addRow(tr("Placement"), controls_->combo(Param::Placement));
-    ef->addRow(tr("Rotation"), controls_->real(Param::ProbeRotation, true));
-    ef->addRow(QString(), controls_->check(Param::Markers, tr("Light markers in the view")));
-    ef->addRow(QString(), controls_->check(Param::EnvironmentBackground, tr("Probe as background")));
+    QComboBox* placement = controls_->combo(Param::Placement);
+    placement->setToolTip(tr("Floor: the surface faces the zenith. Wall: it faces the horizon at the probe's centre column"));
+    ef->addRow(tr("Placement"), placement);
+    QDoubleSpinBox* rotation = controls_->real(Param::ProbeRotation, true);
+    rotation->setToolTip(tr("Turns the probe about its vertical axis"));
+    ef->addRow(tr("Rotation"), rotation);
+    QCheckBox* markers = controls_->check(Param::Markers, tr("Light markers in the view"));
+    markers->setToolTip(tr("Draws each light as a small sphere around the model, coloured by its light and sized by its power"));
+    ef->addRow(QString(), markers);
+    QCheckBox* background = controls_->check(Param::EnvironmentBackground, tr("Probe as background"));
+    background->setToolTip(tr("Shows the probe where there is no relief"));
+    ef->addRow(QString(), background);
     preview_ = new ProbePreview;
+    preview_->setToolTip(tr("The probe at its preview exposure, its median-cut regions and one dot per light (larger and "
+                            "whiter: more power). Hover reads a pixel; drag to place the demo sky's sun."));
     ef->addRow(preview_);
-    ef->addRow(tr("Preview exposure"), controls_->real(Param::PreviewExposure));
-    readout_ = new QLabel;
+    QDoubleSpinBox* previewExposure = controls_->real(Param::PreviewExposure);
+    previewExposure->setToolTip(tr("The preview's own exposure (EV); the view's is in the Algorithm panel"));
+    ef->addRow(tr("Preview exposure"), previewExposure);
+    // Text that changes (hover readout, the environment's notes) wraps inside the panel's width
+    // and never widens the dock.
+    auto infoLabel = [] {
+        auto* l = new QLabel;
+        l->setWordWrap(true);
+        l->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+        l->setMinimumWidth(60);
+        return l;
+    };
+    readout_ = infoLabel();
     readout_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    probeInfo_ = new QLabel;
-    probeInfo_->setWordWrap(true);
+    readout_->setObjectName("probeReadout");
+    probeInfo_ = infoLabel();
+    probeInfo_->setObjectName("probeInfo");
     ef->addRow(readout_);
     ef->addRow(probeInfo_);
     env->setLayout(ef);
@@ -119,14 +155,22 @@ ProbePanel::ProbePanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     auto* form = new QFormLayout;
     QDoubleSpinBox* distance = controls_->real(Param::LightDistance);
     color_ = new QPushButton;
-    form->addRow(tr("Azimuth"), controls_->real(Param::LightAzimuth, true));
-    form->addRow(tr("Elevation"), controls_->real(Param::LightElevation));
-    form->addRow(QString(), controls_->check(Param::LightIsPoint, tr("Point light (else distant)")));
+    distance->setToolTip(tr("The point light's distance from the model's centre, in plane widths"));
+    color_->setToolTip(tr("The light's colour; '× n' when it is brighter than white"));
+    color_->setObjectName("lightColour");
+    auto tip = [](QWidget* w, const QString& text) {
+        w->setToolTip(text);
+        return w;
+    };
+    form->addRow(tr("Azimuth"), tip(controls_->real(Param::LightAzimuth, true), tr("Direction toward the light, about the vertical")));
+    form->addRow(tr("Elevation"), tip(controls_->real(Param::LightElevation), tr("Direction toward the light, above the plane")));
+    form->addRow(QString(), tip(controls_->check(Param::LightIsPoint, tr("Point light (else distant)")),
+                                tr("A point light at the distance below; otherwise a distant (directional) light")));
     form->addRow(tr("Distance"), distance);
     form->addRow(tr("Colour"), color_);
-    form->addRow(tr("Ambient"), controls_->real(Param::Ambient));
-    form->addRow(tr("Specular"), controls_->real(Param::Specular));
-    form->addRow(tr("Shininess"), controls_->real(Param::Shininess));
+    form->addRow(tr("Ambient"), tip(controls_->real(Param::Ambient), tr("The material's ambient term")));
+    form->addRow(tr("Specular"), tip(controls_->real(Param::Specular), tr("The material's specular strength")));
+    form->addRow(tr("Shininess"), tip(controls_->real(Param::Shininess), tr("The specular exponent: higher is a smaller highlight")));
     lightBox->setLayout(form);
     layout->addWidget(lightBox);
     layout->addStretch();
@@ -159,8 +203,12 @@ ProbePanel::ProbePanel(Document* doc, Scheduler* scheduler, QWidget* parent)
 void ProbePanel::showPreview() {
     const auto env = scheduler_->environment();
     const auto preview = scheduler_->probePreview();
-    preview_->setProbe(env ? env->environment.probe : nullptr, env && preview ? preview->image : QImage());
-    probeInfo_->setText(env ? env->info : QString());
+    preview_->setProbe(env ? env->environment.probe : nullptr, env && preview ? preview->image : QImage(),
+                       env ? env->environment.lights : nullptr);
+    // Paths are one long word: a zero-width space after each separator lets them wrap.
+    QString info = env ? env->info : QString();
+    info.replace(QLatin1Char('/'), QStringLiteral("/\u200b"));
+    probeInfo_->setText(info);
 }
 
 }  // namespace relievo::ui

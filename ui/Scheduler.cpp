@@ -3,6 +3,7 @@
 #include "core/cones/ConeMapFile.hpp"
 #include "ui/Document.hpp"
 #include "ui/JobManager.hpp"
+#include "ui/StatusText.hpp"
 #include "ui/Thumbnails.hpp"
 
 #include <QThreadPool>
@@ -20,6 +21,8 @@ const char* jobKindName(JobKind kind) {
     }
     return "unknown";
 }
+
+JobKind coneJob(ConeKind kind) { return kind == ConeKind::Relaxed ? JobKind::RelaxedCones : JobKind::ConservativeCones; }
 
 namespace {
 
@@ -67,7 +70,7 @@ template <class K, class V> void Scheduler::cancel(Slot<K, V>& slot) {
 }
 
 template <class K, class V, class StartJob> void Scheduler::aim(Slot<K, V>& slot, const K& key, StartJob startJob) {
-    if (slot.failedKey && !(*slot.failedKey == key)) slot.failedKey.reset();
+    if (slot.stoppedKey && !(*slot.stoppedKey == key)) clearStop(slot);  // another key: the user's cancel was of that one
     if (slot.settled(key)) {
         if (slot.runningKey && !(*slot.runningKey == key)) cancel(slot);
         return;
@@ -82,6 +85,7 @@ void Scheduler::start(Slot<K, V>& slot, JobKind kind, const QString& name, const
     const int generation = ++slot.generation;
     slot.runningKey = key;
     started_.push_back(kind);
+    emit productStateChanged();
     using Ptr = std::shared_ptr<const V>;
     // A callback may come after the scheduler is gone (the job manager outlived it): nothing to do.
     auto current = [self = QPointer<Scheduler>(this), &slot, generation] {
@@ -97,15 +101,19 @@ void Scheduler::start(Slot<K, V>& slot, JobKind kind, const QString& name, const
                 if (self) ++dropped_;
                 return;
             }
-            slot.failedKey.reset();
+            clearStop(slot);
             Ptr old = std::exchange(slot.held, std::move(product));
             land();
             retire(std::move(old));
             update();  // products that waited for this one
+            emit productStateChanged();
         },
-        [this, &slot, current, key, kind](const QString& message) {
+        [this, &slot, current, key, kind](const QString& coreMessage) {
             if (!current()) return;
-            slot.failedKey = key;  // not retried until the key changes
+            const QString message = studioErrorText(coreMessage);
+            slot.stoppedKey = key;  // not retried until the key changes or the user asks
+            slot.stoppedByUser = false;
+            slot.error = message;
             if (kind == JobKind::Environment) {
                 // Not the previous probe's lights nor its preview (freed after the views let go).
                 if (environment_.held) {
@@ -123,9 +131,17 @@ void Scheduler::start(Slot<K, V>& slot, JobKind kind, const QString& name, const
             }
             emit failed(message);
             update();
+            emit productStateChanged();
         },
-        [&slot, current, key] {
-            if (current()) slot.failedKey = key;  // stopped by the user: the previous product stays
+        [this, &slot, current, key] {
+            if (!current()) return;
+            // Stopped by the user: the previous product stays, and the job is not started again
+            // (a zoom, an exposure change, another product landing) until the key changes or
+            // the user asks with compute().
+            slot.stoppedKey = key;
+            slot.stoppedByUser = true;
+            slot.error.clear();
+            emit productStateChanged();
         });
 }
 
@@ -134,13 +150,16 @@ void Scheduler::onDocumentChanged(const ChangeSet& changes) {
     if (changes.params.all()) {
         // New or Open: the user asks for everything again, so earlier failures are retried
         // (a file fixed meanwhile loads now).
-        clearFailure(model_);
-        clearFailure(normals_);
-        for (auto& c : cones_) clearFailure(c);
-        clearFailure(environment_);
-        clearFailure(preview_);
+        clearStop(model_);
+        clearStop(normals_);
+        for (auto& c : cones_) clearStop(c);
+        clearStop(environment_);
+        clearStop(preview_);
     }
-    if (changes.touches(Product::Model) && requested_ && !(*requested_ == doc_->project().model)) cancelRequest();
+    if (changes.touches(Product::Model)) {
+        failedRequest_.reset();
+        if (requested_ && !(*requested_ == doc_->project().model)) cancelRequest();
+    }
     update();
 }
 
@@ -178,7 +197,7 @@ void Scheduler::update() {
     const std::optional<scene::EnvironmentKey> ek = scene::environmentKey(p);
     if (!ek) {
         cancel(environment_);
-        environment_.failedKey.reset();
+        clearStop(environment_);
         if (environment_.held) {
             auto old = std::exchange(environment_.held, nullptr);
             emit environmentChanged();
@@ -205,7 +224,7 @@ void Scheduler::update() {
     const auto environment = environment_.held && ek && environment_.held->key == *ek ? environment_.held : nullptr;
     if (!pk) {
         cancel(preview_);
-        preview_.failedKey.reset();
+        clearStop(preview_);
         if (preview_.held) {
             auto old = std::exchange(preview_.held, nullptr);
             emit probePreviewChanged();
@@ -233,9 +252,11 @@ void Scheduler::updateCones(const Project& p, const std::shared_ptr<const ModelP
         for (const scene::ConeKey& k : wanted)
             if (k.kind == coneKindAt(i)) want = &k;
         // Not needed, or its model is not here yet: a running job is of no use. A held map stays
-        // (switching back to its method finds it).
+        // (switching back to its method finds it). Choosing a cone method again is asking for
+        // its map again: a cancel or failure is forgotten once no shown method needs the map.
         if (!want || !model) {
             cancel(slot);
+            if (!want) clearStop(slot);
             continue;
         }
         const scene::ConeKey key = *want;
@@ -285,6 +306,7 @@ void Scheduler::cancelRequest() {
 }
 
 void Scheduler::requestModel(const QString& text, const std::function<void(Project&)>& change) {
+    failedRequest_.reset();
     Project candidate = doc_->project();
     if (requested_) candidate.model = *requested_;  // build on the load in flight
     change(candidate);
@@ -321,7 +343,7 @@ void Scheduler::requestModel(const QString& text, const std::function<void(Proje
             }
             // It becomes the held model; the document's edit then asks for exactly it.
             cancel(model_);
-            model_.failedKey.reset();
+            clearStop(model_);
             auto old = std::exchange(model_.held, std::move(m));
             emit modelChanged();
             retire(std::move(old));
@@ -329,14 +351,72 @@ void Scheduler::requestModel(const QString& text, const std::function<void(Proje
             update();
             emit requestEnded(true, false);
         },
-        [this, current](const QString& message) {
+        [this, current, inputs](const QString& message) {
             if (!current()) return;
-            emit failed(message);
+            failedRequest_ = inputs;
+            const QString text = studioErrorText(message);
+            emit failed(text);
+            emit requestFailed(text);
             emit requestEnded(false, false);
         },
         [this, current] {
             if (current()) emit requestEnded(false, true);
         });
+}
+
+ProductState Scheduler::state(JobKind kind) const {
+    const Project& p = doc_->project();
+    const scene::ModelKey mk = scene::modelKey(p);
+    const bool modelHere = model_.held && model_.held->key == mk;
+    switch (kind) {
+    case JobKind::Model: return model_.stateFor(mk);
+    case JobKind::Normals: return modelHere ? normals_.stateFor(scene::normalsKey(p)) : ProductState::Waiting;
+    case JobKind::RelaxedCones:
+    case JobKind::ConservativeCones: {
+        const ConeKind ck = kind == JobKind::RelaxedCones ? ConeKind::Relaxed : ConeKind::Conservative;
+        for (const scene::ConeKey& k : scene::coneKeys(p))
+            if (k.kind == ck) return modelHere ? cones_[coneIndex(ck)].stateFor(k) : ProductState::Waiting;
+        return ProductState::NotNeeded;
+    }
+    case JobKind::Environment: {
+        const auto ek = scene::environmentKey(p);
+        return ek ? environment_.stateFor(*ek) : ProductState::NotNeeded;
+    }
+    case JobKind::ProbePreview: {
+        const auto ek = scene::environmentKey(p);
+        const auto pk = scene::probePreviewKey(p);
+        if (!ek || !pk) return ProductState::NotNeeded;
+        if (!(environment_.held && environment_.held->key == *ek)) return ProductState::Waiting;
+        return preview_.stateFor(*pk);
+    }
+    }
+    return ProductState::NotNeeded;
+}
+
+QString Scheduler::failure(JobKind kind) const {
+    if (state(kind) != ProductState::Failed) return {};
+    switch (kind) {
+    case JobKind::Model: return model_.error;
+    case JobKind::Normals: return normals_.error;
+    case JobKind::RelaxedCones: return cones_[0].error;
+    case JobKind::ConservativeCones: return cones_[1].error;
+    case JobKind::Environment: return environment_.error;
+    case JobKind::ProbePreview: return preview_.error;
+    }
+    return {};
+}
+
+void Scheduler::compute(JobKind kind) {
+    switch (kind) {
+    case JobKind::Model: clearStop(model_); break;
+    case JobKind::Normals: clearStop(normals_); break;
+    case JobKind::RelaxedCones: clearStop(cones_[0]); break;
+    case JobKind::ConservativeCones: clearStop(cones_[1]); break;
+    case JobKind::Environment: clearStop(environment_); break;
+    case JobKind::ProbePreview: clearStop(preview_); break;
+    }
+    update();
+    emit productStateChanged();
 }
 
 bool Scheduler::ready() const {

@@ -63,6 +63,18 @@ struct PreviewProduct {
 // The kinds of job the scheduler starts (the test hook records them in order).
 enum class JobKind { Model, Normals, RelaxedCones, ConservativeCones, Environment, ProbePreview };
 const char* jobKindName(JobKind kind);
+// The job that makes the cone map of `kind`.
+JobKind coneJob(ConeKind kind);
+
+// Where the product the current project asks for stands.
+enum class ProductState {
+    NotNeeded,  // the project asks for none (no cone method shown, no probe source)
+    Waiting,    // asked for; waits for the product it is made from
+    Running,    // its job runs
+    Ready,      // held for the current key
+    Cancelled,  // the user stopped its job: not started again until its key changes or compute()
+    Failed,     // its job failed (failure() says why): not retried until its key changes or compute()
+};
 
 class Scheduler : public QObject {
     Q_OBJECT
@@ -75,6 +87,9 @@ public:
     // of the document's model cancels it. Cancel or failure leave everything as it was.
     void requestModel(const QString& text, const std::function<void(Project&)>& change);
     bool requestPending() const { return requestJob_ != 0; }
+    // The inputs of the last requestModel() that failed, until the next request or a change of
+    // the document's model (the Model panel offers the channels of its depth file).
+    const std::optional<ModelInputs>& failedRequest() const { return failedRequest_; }
 
     std::shared_ptr<const ModelProduct> model() const { return model_.held; }
     // What the viewport shows: the latest model with its normals.
@@ -86,6 +101,18 @@ public:
 
     // Every product the current project asks for has landed (or failed) and nothing runs.
     bool ready() const;
+
+    // The state of the product `kind` makes, for the current project. A cancelled or failed
+    // product stays so through every change that leaves its key alone (camera, light, display,
+    // other products' settings); a change of its key or compute() starts it again.
+    ProductState state(JobKind kind) const;
+    ProductState coneState(ConeKind kind) const { return state(coneJob(kind)); }
+    bool cancelled(ConeKind kind) const { return coneState(kind) == ProductState::Cancelled; }
+    // Why the product failed (state() == Failed), one line as the studio says it; else empty.
+    QString failure(JobKind kind) const;
+    // The user asks for the product again: a cancel or failure of its current key is forgotten
+    // and its job starts (when what it is made from is there).
+    void compute(JobKind kind);
 
     // Test hook: the jobs started since the last clear, in order, and the results dropped
     // because a newer generation superseded them.
@@ -100,6 +127,10 @@ signals:
     void environmentChanged();  // environment()
     void probePreviewChanged(); // probePreview()
     void failed(const QString& message);
+    // state() of some product may have changed (a job started, landed, failed or was cancelled).
+    void productStateChanged();
+    // A requestModel() failed, with the message (also sent as failed()); requestEnded follows.
+    void requestFailed(const QString& message);
     // A requestModel() ended: committed to the document, or not (failed, cancelled).
     void requestEnded(bool committed, bool cancelled);
 
@@ -109,16 +140,30 @@ private:
         int job = 0;
         int generation = 0;
         std::shared_ptr<const V> held;
-        std::optional<K> failedKey;  // the last job for this key failed or was cancelled by the user
-        bool settled(const K& k) const { return (held && held->key == k) || failedKey == k; }
+        // The last job for this key failed or was cancelled by the user: it is not started again
+        // while the wanted key stays this one, until the user asks (compute()).
+        std::optional<K> stoppedKey;
+        bool stoppedByUser = false;
+        QString error;  // the failure's message
+        bool settled(const K& k) const { return (held && held->key == k) || stoppedKey == k; }
+        ProductState stateFor(const K& k) const {
+            if (held && held->key == k) return ProductState::Ready;
+            if (stoppedKey == k) return stoppedByUser ? ProductState::Cancelled : ProductState::Failed;
+            if (runningKey == k) return ProductState::Running;
+            return ProductState::Waiting;
+        }
     };
     template <class K, class V> void cancel(Slot<K, V>& slot);
-    // Heads `slot` for `key`: when it holds the key (or the key failed), a job still running
-    // for another key is cancelled (its result must not land over the held one); when the key
-    // runs already, nothing happens; otherwise `startJob` starts it. A failure is remembered
-    // only while the wanted key stays the same.
+    // Heads `slot` for `key`: when it holds the key (or the key failed or was cancelled), a job
+    // still running for another key is cancelled (its result must not land over the held one);
+    // when the key runs already, nothing happens; otherwise `startJob` starts it. A failure or
+    // cancel is remembered only while the wanted key stays the same.
     template <class K, class V, class StartJob> void aim(Slot<K, V>& slot, const K& key, StartJob startJob);
-    template <class K, class V> void clearFailure(Slot<K, V>& slot) { slot.failedKey.reset(); }
+    template <class K, class V> void clearStop(Slot<K, V>& slot) {
+        slot.stoppedKey.reset();
+        slot.stoppedByUser = false;
+        slot.error.clear();
+    }
     template <class K, class V, class Work, class Land>
     void start(Slot<K, V>& slot, JobKind kind, const QString& name, const K& key, Work work, Land land);
 
@@ -139,6 +184,7 @@ private:
     int requestJob_ = 0;
     int requestGeneration_ = 0;
     std::optional<ModelInputs> requested_;
+    std::optional<ModelInputs> failedRequest_;
     std::vector<JobKind> started_;
     int dropped_ = 0;
 };

@@ -28,6 +28,7 @@ StepsPanel::StepsPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(d
     form->addRow(tr("Parallax iterations"), iterations);
     form->addRow(tr("Cone"), cone);
     auto* reset = new QPushButton(tr("Restore defaults"));
+    reset->setToolTip(tr("Back to the default step counts of every kind"));
     form->addRow(QString(), reset);
     setLayout(form);
     connect(reset, &QPushButton::clicked, this, [this] {

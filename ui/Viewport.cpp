@@ -5,6 +5,7 @@
 #include "render/SceneUpload.hpp"
 #include "ui/Document.hpp"
 #include "ui/Scheduler.hpp"
+#include "ui/StatusText.hpp"
 
 #include <QElapsedTimer>
 #include <glm/trigonometric.hpp>
@@ -14,12 +15,44 @@
 #include <QRadialGradient>
 #include <QWheelEvent>
 
+#include <QLinearGradient>
+#include <QPainterPath>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
+
+#include "core/scene/Scene.hpp"
 
 namespace relievo::ui {
 
 namespace {
+
+// GL work per paint (one event-loop turn): the rest of the turn is the event loop's.
+constexpr double frameBudgetMs = 40.0;
+// Camera elevation reachable by dragging: never edge-on, never exactly overhead.
+constexpr double minDragElevation = 5.0, maxDragElevation = 89.0;
+
+// relief.frag's heat map of depth fetches: h = fetches / 32 in [0, 1], blue to red.
+QColor heatColor(double h) {
+    auto c = [](double v) { return std::clamp(v, 0.0, 1.0); };
+    return QColor::fromRgbF(float(c(1.5 - std::abs(4.0 * h - 3.0))), float(c(1.5 - std::abs(4.0 * h - 2.0))),
+                            float(c(1.5 - std::abs(4.0 * h - 1.0))));
+}
+
+// A light marker's colour on a log scale of its power relative to the strongest light: dim
+// blue-grey (1/1000 or less) through yellow to a hot orange-white (the strongest).
+QColor powerColor(double relative) {
+    const double t = std::clamp(1.0 + std::log10(std::max(relative, 1e-12)) / 3.0, 0.0, 1.0);
+    const QColor stops[] = {QColor(90, 110, 150), QColor(120, 190, 230), QColor(250, 220, 90), QColor(255, 140, 40)};
+    const double x = t * 3.0;
+    const int i = std::min(2, int(x));
+    const double f = x - i;
+    auto mix = [&](int a, int b) { return int(std::lround(a + (b - a) * f)); };
+    return QColor(mix(stops[i].red(), stops[i + 1].red()), mix(stops[i].green(), stops[i + 1].green()),
+                  mix(stops[i].blue(), stops[i + 1].blue()));
+}
 
 void* qtProc(const char* name) {
     return reinterpret_cast<void*>(QOpenGLContext::currentContext()->getProcAddress(name));
@@ -39,10 +72,28 @@ public:
         QPointF at;
         QColor color;
         double radius;
+        bool strongest = false;
     };
-    std::vector<Marker> markers;  // environment lights, projected
+    std::vector<Marker> markers;  // environment lights, projected, weakest first
+    bool heatLegend = false;      // the fetch heat map's colour bar
 
 protected:
+    // Bottom left: the ramp of relief.frag's heat map, 0 to 32 or more depth fetches.
+    void drawHeatLegend(QPainter& p) {
+        const QFontMetrics fm = p.fontMetrics();
+        const QString low = QStringLiteral("0"), high = tr("32+ fetches");
+        const int barW = 160, barH = 12;
+        const QRect box(8, height() - 8 - (barH + fm.height() + 14), barW + 16, barH + fm.height() + 14);
+        p.fillRect(box, QColor(0, 0, 0, 150));
+        const QRect bar(box.left() + 8, box.top() + 6, barW, barH);
+        QLinearGradient ramp(bar.topLeft(), bar.topRight());
+        for (int i = 0; i <= 16; ++i) ramp.setColorAt(i / 16.0, heatColor(i / 16.0));
+        p.fillRect(bar, ramp);
+        p.setPen(Qt::white);
+        p.drawText(QRect(bar.left(), bar.bottom() + 3, barW, fm.height()), Qt::AlignLeft, low);
+        p.drawText(QRect(bar.left(), bar.bottom() + 3, barW, fm.height()), Qt::AlignRight, high);
+    }
+
     void paintEvent(QPaintEvent*) override {
         QPainter p(this);
         p.setRenderHint(QPainter::Antialiasing);
@@ -62,7 +113,13 @@ protected:
             p.setPen(QPen(QColor(0, 0, 0, 120), 0.8));
             p.setBrush(shade);
             p.drawEllipse(m.at, m.radius, m.radius);
+            if (m.strongest) {  // the sun: a ring around it
+                p.setBrush(Qt::NoBrush);
+                p.setPen(QPen(QColor(255, 235, 150, 220), 1.5));
+                p.drawEllipse(m.at, m.radius + 4.0, m.radius + 4.0);
+            }
         }
+        if (heatLegend) drawHeatLegend(p);
         if (showLight) {
             p.setPen(QPen(QColor(255, 220, 80), 2.0));
             p.drawLine(lightFrom, lightTo);
@@ -86,15 +143,54 @@ Viewport::Viewport(Document* document, Scheduler* scheduler, QWidget* parent)
         interacting_ = false;
         update();
     });
+    sliceTimer_.setSingleShot(true);
+    sliceTimer_.setInterval(1);
+    connect(&sliceTimer_, &QTimer::timeout, this, qOverload<>(&QWidget::update));
     // Every change repaints (the view is in every change set); nothing else happens here.
     connect(doc_, &Document::changed, this, qOverload<>(&QWidget::update));
-    for (auto signal : {&Scheduler::sceneChanged, &Scheduler::conesChanged, &Scheduler::environmentChanged})
+    for (auto signal : {&Scheduler::sceneChanged, &Scheduler::conesChanged, &Scheduler::environmentChanged,
+                        &Scheduler::productStateChanged})
         connect(scheduler_, signal, this, &Viewport::sync);
     // The cone maps shown depend on the tiling of the document too (Scheduler::cone).
     connect(doc_, &Document::changed, this, [this](const ChangeSet& c) {
         if (c.has(Param::Tiling)) sync();
+        // New and the demo at start (a document reset to an unsaved demo project) carry no saved
+        // camera: frame the model once it is shown. A project file's camera is kept as saved
+        // (project files do not say whether the camera was ever set, so only these are framed).
+        if (framesNewProjects_ && c.params == ChangeSet::all().params && doc_->filePath().isEmpty() && doc_->project().model.demo) {
+            framePending_ = true;
+            framePendingCamera_ = doc_->project().render.camera;
+            frameNewProjectWhenShown();
+        }
     });
     sync();
+}
+
+void Viewport::frameNewProjectWhenShown() {
+    if (!framePending_) return;
+    if (!(doc_->project().render.camera == framePendingCamera_) || !doc_->project().model.demo) {
+        framePending_ = false;  // the user moved the camera, or loaded something else, first
+        return;
+    }
+    const auto scene = scheduler_->scene();
+    if (!scene || !(scene->key == scene::normalsKey(doc_->project())) || width() <= 0 || height() <= 0) return;
+    framePending_ = false;
+    sceneAspect_ = scene->textures->depth.aspect();
+    const OrbitCamera cam = framedCamera(doc_->project().render.camera);
+    // Not an edit: the project's camera was never chosen; no undo step, no modified mark.
+    doc_->setDerived([&](Project& q) { q.render.camera = cam; });
+}
+
+void Viewport::scheduleNextSlice() {
+    // A timer, not a queued call (QTimer::singleShot(0) posts an event, and posted events run
+    // in one pass with the repaint they post in turn, starving the timers): the event loop
+    // turns (input, timers, other widgets) between slices.
+    if (!sliceTimer_.isActive()) sliceTimer_.start();
+}
+
+QString Viewport::overlayText() const {
+    const auto* overlay = findChild<const Overlay*>("viewportOverlay");
+    return overlay ? overlay->text : QString();
 }
 
 Viewport::~Viewport() {
@@ -110,6 +206,7 @@ void Viewport::sync() {
         scene_ = scene->textures;
         pendingScene_ = scene_;
         sceneAspect_ = scene_->depth.aspect();
+        frameNewProjectWhenShown();
     }
     for (int k = 0; k < 2; ++k) {
         auto cone = scheduler_->cone(k == 0 ? ConeKind::Relaxed : ConeKind::Conservative);
@@ -152,6 +249,7 @@ void Viewport::paintGL() {
     try {
         if (pendingScene_) {
             renderer_->setScene(*pendingScene_);  // clears the renderer's cone maps
+            renderer_->restartProgressive();
             pendingScene_.reset();
             hasScene_ = true;
             conesPending_[0] = conesPending_[1] = true;
@@ -164,6 +262,7 @@ void Viewport::paintGL() {
             if (!conesPending_[k]) continue;
             const ConeKind kind = k == 0 ? ConeKind::Relaxed : ConeKind::Conservative;
             renderer_->setConeMap(cones_[k] ? cones_[k]->product.cone : Image{}, kind);
+            renderer_->restartProgressive();
             conesPending_[k] = false;
         }
         const qreal dpr = devicePixelRatioF();
@@ -176,8 +275,6 @@ void Viewport::paintGL() {
             overlay->update();
             return;
         }
-        double scale = 1.0;
-        if (interacting_ && fullFrameMs_ > 40.0) scale = std::clamp(std::sqrt(25.0 / fullFrameMs_), 0.25, 1.0);
         const Project& p = doc_->project();
         RenderSettings s = p.render;
         // A cone method whose cone map is still being computed shows interval mapping meanwhile.
@@ -188,44 +285,81 @@ void Viewport::paintGL() {
             return Method::Interval;
         };
         s.method = shown(s.method);
-        QElapsedTimer timer;
-        timer.start();
         const unsigned fbo = defaultFramebufferObject();
-        // GPU time arrives a frame or two late (the renderer never waits on its timer); until
-        // then, and whenever submitting took longer, the CPU time of the calls stands in.
-        double gpuMs = 0.0;
-        bool gpuKnown = true;
-        auto timed = [&](const render::FrameStats& f) {
-            gpuMs += f.gpuMilliseconds;
-            gpuKnown = gpuKnown && f.gpuFramesAgo >= 0;
-        };
+        // One slice of GL work per paint: the budget is split between the halves of a split view;
+        // grabRefined() asks for the whole picture at once.
+        render::Renderer::ProgressiveOptions options;
+        options.budgetMilliseconds = finishPicture_ ? std::numeric_limits<double>::infinity() : frameBudgetMs;
+        options.previewOnly = interacting_ && !finishPicture_;
+        finishPicture_ = false;
+        std::vector<render::Renderer::ProgressiveStatus> parts;
         if (p.splitView) {
             // Two methods side by side, each a full view of the model (as the seed's figures).
             const int half = w / 2;
-            timed(renderer_->render(s, fbo, render::Renderer::Rect{0, 0, half, h}, scale));
+            options.budgetMilliseconds *= 0.5;
+            options.view = 0;
+            parts.push_back(renderer_->renderProgressive(s, fbo, render::Renderer::Rect{0, 0, half, h}, options));
             RenderSettings right = s;
             right.method = shown(p.splitMethod);
-            timed(renderer_->render(right, fbo, render::Renderer::Rect{half, 0, w - half, h}, scale));
+            options.view = 1;
+            parts.push_back(renderer_->renderProgressive(right, fbo, render::Renderer::Rect{half, 0, w - half, h}, options));
         } else {
-            timed(renderer_->render(s, fbo, render::Renderer::Rect{0, 0, w, h}, scale));
+            parts.push_back(renderer_->renderProgressive(s, fbo, render::Renderer::Rect{0, 0, w, h}, options));
         }
-        const double cpuMs = timer.nsecsElapsed() * 1e-6;
-        lastFrameMs_ = gpuKnown ? std::max(cpuMs, gpuMs) : cpuMs;
-        lastScale_ = scale;
-        if (scale >= 1.0) fullFrameMs_ = lastFrameMs_;
+        bool restarted = false, complete = true, preview = false;
+        double scale = 1.0, pictureMs = 0.0, fraction = 0.0;
+        lightsDone_ = lightsTotal_ = 0;
+        lastFrameMs_ = 0.0;
+        for (const auto& part : parts) {
+            restarted = restarted || part.restarted;
+            complete = complete && part.complete;
+            preview = preview || part.preview;
+            scale = std::min(scale, part.previewScale);
+            lastFrameMs_ += part.sliceMilliseconds;
+            pictureMs = std::max(pictureMs, part.pictureMilliseconds);
+            fraction += part.fraction / double(parts.size());
+            lightsDone_ += part.lightsDone;
+            lightsTotal_ += part.lightsTotal;
+        }
+        slices_ = restarted ? 1 : slices_ + 1;
+        complete_ = complete;
+        refineFraction_ = fraction;
+        lastScale_ = preview ? scale : 1.0;
         QString text = p.splitView ? QString("%1 | %2").arg(QString::fromUtf8(methodName(p.render.method).data()),
                                                            QString::fromUtf8(methodName(p.splitMethod).data()))
                                    : QString::fromUtf8(methodName(p.render.method).data());
-        if (substituting_) text += tr("  (interval until the cone map is ready)");
-        text += QString("\n%1 ms  (%2 fps)").arg(lastFrameMs_, 0, 'f', 1).arg(1000.0 / std::max(lastFrameMs_, 1e-3), 0, 'f', 1);
-        if (scale < 1.0) text += tr("  · preview %1%").arg(int(scale * 100));
+        if (substituting_) {
+            // What the Scheduler says of each asked cone map: computing, cancelled or failed.
+            QStringList notes;
+            auto note = [&](Method asked) {
+                const QString t = coneStatusText(*scheduler_, renderer_->canRender(asked) ? asked : Method::Interval, asked);
+                if (!t.isEmpty() && !notes.contains(t)) notes << t;
+            };
+            note(p.render.method);
+            if (p.splitView) note(p.splitMethod);
+            if (!notes.isEmpty()) text += QStringLiteral("  (%1)").arg(notes.join(QStringLiteral("; ")));
+        }
+        if (complete && slices_ == 1) {
+            // A frame within one budget: its GL time is the frame time.
+            text += tr("\n%1 ms per frame (%2 fps)").arg(lastFrameMs_, 0, 'f', 1).arg(1000.0 / std::max(lastFrameMs_, 1e-3), 0, 'f', 1);
+        } else if (complete) {
+            text += tr("\ncomplete: %1 s of GL work in %2 slices").arg(pictureMs / 1000.0, 0, 'f', 2).arg(slices_);
+        } else {
+            const QString progress = lightsTotal_ > 0 ? tr("lights %1 / %2").arg(lightsDone_).arg(lightsTotal_)
+                                                      : tr("refining %1 %").arg(int(fraction * 100.0));
+            text += tr("\n%1  ·  slice %2 ms, %3 s so far").arg(progress).arg(lastFrameMs_, 0, 'f', 0).arg(pictureMs / 1000.0, 0, 'f', 1);
+            if (preview) text += interacting_ ? tr("\npreview while dragging") : tr("\npreview");
+            if (preview && scale < 1.0) text += tr(" at %1%").arg(int(scale * 100));
+            if (preview && lightsTotal_ > 0) text += tr(" (SH9, unshadowed)");
+        }
         if (lightMode_) text += tr("\nLight mode (L): drag to move the light");
-        overlay->text = text;
         drawLightIndicator(s);
         drawLightMarkers(s, p.probe.markers && s.lighting == LightingMode::LightSet && !p.splitView);
         if (s.lighting != LightingMode::PointLight && !environment_) text += tr("\n(no probe yet: choose one in the Probe panel)");
         overlay->text = text;
+        overlay->heatLegend = s.display == DisplayMode::HitSteps;
         overlay->update();
+        if (!complete && !interacting_) scheduleNextSlice();
         emit frameRendered(lastFrameMs_, scale);
     } catch (const std::exception& e) {
         emit renderError(QString::fromStdString(e.what()));
@@ -255,17 +389,23 @@ void Viewport::drawLightMarkers(const RenderSettings& s, bool show) {
     double peak = 0;
     for (const auto& l : lights.lights) peak = std::max(peak, l.power.x + l.power.y + l.power.z);
     const ProbePlacement placement = s.probeOnFloor ? ProbePlacement::Floor : ProbePlacement::Wall;
-    for (const auto& l : lights.lights) {
+    // Size ~ sqrt(power / strongest) (area ~ power), colour on a log scale of it; the strongest
+    // (within 80 % of the peak: the sun) is ringed. Drawn weakest first, so the strong lie on top.
+    std::vector<const SampledLight*> order;
+    for (const auto& l : lights.lights) order.push_back(&l);
+    std::stable_sort(order.begin(), order.end(), [](const SampledLight* a, const SampledLight* b) {
+        return a->power.x + a->power.y + a->power.z < b->power.x + b->power.y + b->power.z;
+    });
+    for (const SampledLight* light : order) {
+        const SampledLight& l = *light;
         // On a sphere of radius 0.8 around the model; lights below the plane are not drawn.
         const glm::dvec3 w = probeToWorld(l.direction, placement, s.probeRotation);
         if (w.z <= 0.0) continue;
         const glm::dvec4 c = cam.projection * cam.view * glm::dvec4(w * 0.8, 1.0);
         if (c.w <= 0.0) continue;
         const QPointF at((c.x / c.w * 0.5 + 0.5) * width(), (0.5 - c.y / c.w * 0.5) * height());
-        const double sum = l.power.x + l.power.y + l.power.z;
-        const double peakChannel = std::max({l.power.x, l.power.y, l.power.z, 1e-12});
-        const QColor color = QColor::fromRgbF(float(l.power.x / peakChannel), float(l.power.y / peakChannel), float(l.power.z / peakChannel));
-        overlay->markers.push_back({at, color, 2.5 + 5.0 * std::sqrt(sum / std::max(peak, 1e-12))});
+        const double relative = (l.power.x + l.power.y + l.power.z) / std::max(peak, 1e-300);
+        overlay->markers.push_back({at, powerColor(relative), 2.0 + 10.0 * std::sqrt(relative), relative >= 0.8});
     }
 }
 
@@ -297,7 +437,9 @@ void Viewport::mouseMoveEvent(QMouseEvent* e) {
         }
     } else if (dragButton_ == Qt::LeftButton) {
         cam.azimuth -= delta.x() * 0.4;
-        cam.elevation = std::clamp(cam.elevation + delta.y() * 0.4, 1.0, 90.0);
+        // Within 5..89°; a saved camera outside the range may move back into it, never further out.
+        const double lo = std::min(minDragElevation, cam.elevation), hi = std::max(maxDragElevation, cam.elevation);
+        cam.elevation = std::clamp(cam.elevation + delta.y() * 0.4, lo, hi);
     } else if (dragButton_ == Qt::RightButton || dragButton_ == Qt::MiddleButton) {
         // Pan in the view's horizontal plane, scaled so the model follows the cursor.
         const double k = cam.distance * std::tan(glm::radians(cam.fovY) * 0.5) * 2.0 / std::max(1, height());
@@ -321,13 +463,41 @@ void Viewport::mouseReleaseEvent(QMouseEvent*) {
 void Viewport::mouseDoubleClickEvent(QMouseEvent*) { frameModel(); }
 
 void Viewport::frameModel() {
-    Project p = doc_->project();
-    OrbitCamera cam = p.render.camera;
-    cam.panX = cam.panY = 0.0;
-    // Fit the plane's larger side in the vertical field of view with a margin.
-    const double extent = std::max(1.0, sceneAspect_);
-    cam.distance = 0.75 * extent / std::tan(glm::radians(cam.fovY) * 0.5);
+    const OrbitCamera cam = framedCamera(doc_->project().render.camera);
     doc_->edit(tr("Frame model"), [&](Project& q) { q.render.camera = cam; });
+}
+
+OrbitCamera Viewport::framedCamera(OrbitCamera cam) const {
+    cam.panX = cam.panY = 0.0;
+    if (cam.elevation < 20.0) cam.elevation = 45.0;  // edge-on views show nothing of the relief
+    // The nearest distance at which the model's box (the plane and the relief below it) lies
+    // inside 90 % of the view both ways, for this widget's aspect ratio: bisection on the
+    // distance, the projection of a fixed box shrinking as the camera backs away.
+    const double viewAspect = double(std::max(1, width())) / std::max(1, height());
+    const double halfH = 0.5 * sceneAspect_, depth = doc_->project().render.depthScale;
+    auto fits = [&](double distance) {
+        OrbitCamera c = cam;
+        c.distance = distance;
+        const auto m = render::cameraMatrices(c, viewAspect);
+        for (double x : {-0.5, 0.5})
+            for (double y : {-halfH, halfH})
+                for (double z : {0.0, -depth}) {
+                    const glm::dvec4 p = m.projection * m.view * glm::dvec4(x, y, z, 1.0);
+                    if (p.w <= 1e-9 || std::abs(p.x / p.w) > 0.9 || std::abs(p.y / p.w) > 0.9) return false;
+                }
+        return true;
+    };
+    double lo = 0.05, hi = 100.0;
+    if (!fits(hi)) {
+        cam.distance = hi;
+        return cam;
+    }
+    for (int i = 0; i < 60; ++i) {
+        const double mid = std::sqrt(lo * hi);
+        (fits(mid) ? hi : lo) = mid;
+    }
+    cam.distance = hi;
+    return cam;
 }
 
 void Viewport::wheelEvent(QWheelEvent* e) {
@@ -361,7 +531,8 @@ void Viewport::keyPressEvent(QKeyEvent* e) {
 QImage Viewport::grabRefined() {
     interacting_ = false;
     refineTimer_.stop();
-    return grabFramebuffer();  // renders a fresh full-resolution frame
+    finishPicture_ = true;  // the paint grabFramebuffer() makes completes the picture
+    return grabFramebuffer();
 }
 
 }  // namespace relievo::ui

@@ -3,9 +3,11 @@
 // the wheel zooms, double-click frames the model; in light mode (L) the left drag moves the
 // light's direction and the right drag / wheel its distance.
 //
-// Responsiveness rule: while the user drags, a frame whose previous full-resolution cost was
-// over 40 ms is traced at a reduced scale (chosen so the expected cost is ~25 ms, never below a
-// quarter of the resolution); 150 ms after the last interaction a full-resolution frame refines it.
+// Responsiveness rule (docs/ARCHITECTURE.md, "Progressive frames"): one paint does at most
+// about 40 ms of GL work. A frame that costs more (a light set of hundreds of lights) is drawn
+// progressively by the renderer: a cheap preview at once (SH9, maybe at a reduced scale), then
+// slices of refinement, one per event-loop turn, until the picture is complete. While the user
+// drags, only the preview is drawn; 150 ms after the last interaction refinement resumes.
 #include "core/image/Image.hpp"
 #include "core/project/Project.hpp"
 #include "render/Renderer.hpp"
@@ -36,12 +38,29 @@ public:
     bool showingSubstitute() const { return substituting_; }
     bool lightMode() const { return lightMode_; }
     void setLightMode(bool on);
+    // GL work of the last paint (one slice of a progressive picture), wall-clock milliseconds.
     double lastFrameMilliseconds() const { return lastFrameMs_; }
     double lastRenderScale() const { return lastScale_; }
-    bool refined() const { return lastScale_ >= 1.0 && !interacting_; }
+    // The picture shown is complete (equal to the one-pass render) and no drag is under way.
+    bool refined() const { return complete_ && !interacting_; }
+    // Progress of the picture shown: lights summed in it of the light set's (0 / 0 when the frame
+    // is not a light set), and the estimated share of its work done.
+    int lightsDone() const { return lightsDone_; }
+    int lightsTotal() const { return lightsTotal_; }
+    double refineFraction() const { return refineFraction_; }
+    // Paints of the current picture so far (1 when it was complete at once).
+    int slicesOfPicture() const { return slices_; }
+    // The overlay's text (tests).
+    QString overlayText() const;
     QString glRenderer() const { return glRenderer_; }
+    // Whole model in view with a margin, for the widget's aspect ratio; elevations under 20°
+    // (edge-on) go back to 45°. One undo step.
     void frameModel();
-    // A full-resolution frame read back (for tests and --grab).
+    // Frames New and demo projects (no saved camera) once their scene is shown. Off by default
+    // for now: tst_studio's picture comparisons assume the default demo camera.
+    void setFramesNewProjects(bool on) { framesNewProjects_ = on; }
+    // The complete picture read back (for tests and --grab); drives the progressive slices to
+    // the end itself when needed.
     QImage grabRefined();
 
 signals:
@@ -67,6 +86,10 @@ private:
     void interacted();
     void drawLightIndicator(const RenderSettings& s);
     void drawLightMarkers(const RenderSettings& s, bool show);
+    OrbitCamera framedCamera(OrbitCamera cam) const;
+    // New/demo projects (no saved camera) are framed once their scene is shown.
+    void frameNewProjectWhenShown();
+    void scheduleNextSlice();
     Document* doc_;
     Scheduler* scheduler_;
     std::unique_ptr<render::Renderer> renderer_;
@@ -84,7 +107,15 @@ private:
     Qt::MouseButton dragButton_ = Qt::NoButton;
     QPoint lastPos_;
     QTimer refineTimer_;
-    double fullFrameMs_ = 0.0;  // cost of the last full-resolution frame
+    QTimer sliceTimer_;  // the next slice of a progressive picture
+    bool finishPicture_ = false;  // grabRefined(): the next paint completes the picture
+    bool complete_ = false;
+    int lightsDone_ = 0, lightsTotal_ = 0;
+    double refineFraction_ = 0.0;
+    int slices_ = 0;
+    bool framesNewProjects_ = false;
+    bool framePending_ = false;
+    OrbitCamera framePendingCamera_;
     double lastFrameMs_ = 0.0;
     double lastScale_ = 1.0;
     QString glRenderer_;

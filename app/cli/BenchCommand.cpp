@@ -2,6 +2,7 @@
 // comparison (--compare) and the light-count table (--lights). The scene comes from the same
 // builders as `render` and the studio (core/scene).
 #include "cli/Commands.hpp"
+#include "cli/Common.hpp"
 #include "cli/Parsing.hpp"
 
 #include "core/Error.hpp"
@@ -29,10 +30,25 @@ namespace relievo::cli {
 
 namespace {
 
+// Step counts and filtering of every benchmark frame. Fixed linear counts by default, so that
+// figures stay comparable with the seed's and with earlier runs (BENCHMARKS.md); filtering as
+// in the studio (the demo wall is magnified at the usual sizes, so its hits read level 0).
+struct BenchQuality {
+    bool adaptiveSteps = false;
+    int grazingSteps = RenderSettings{}.grazingLinearSteps;
+    std::string filtering = "on";
+    void apply(RenderSettings& s) const {
+        s.adaptiveSteps = adaptiveSteps;
+        s.grazingLinearSteps = grazingSteps;
+        s.filtering = filtering == "on";
+    }
+};
+
 struct BenchArgs {
     std::string size = "800x800", json, lights;
     int frames = 20;
     bool compare = false;
+    BenchQuality quality;
 };
 
 double median(std::vector<double> v) {
@@ -78,7 +94,7 @@ struct BenchScene {
     BenchScene& operator=(const BenchScene&) = delete;
 };
 
-int runBench(const std::string& size, int frames, const std::string& jsonPath) {
+int runBench(const std::string& size, int frames, const std::string& jsonPath, const BenchQuality& q) {
     BenchScene scene(size, jsonPath);
     const int width = scene.width, height = scene.height;
     HeightField& field = scene.field;
@@ -88,10 +104,14 @@ int runBench(const std::string& size, int frames, const std::string& jsonPath) {
     std::printf("Relievo bench: %dx%d, %d frames per method, one distant light, demo wall %dx%d\n", width, height,
                 frames, scene.model.depth.width, scene.model.depth.height);
     std::printf("GL: %s | %s\n", renderer.glRendererName().c_str(), renderer.glVersion().c_str());
+    std::printf("linear steps: %s, filtering %s\n",
+                q.adaptiveSteps ? ("adaptive up to " + std::to_string(q.grazingSteps) + " at grazing").c_str() : "fixed",
+                q.filtering.c_str());
     std::printf("%-20s %12s %12s %10s %14s %14s\n", "method", "gpu ms", "wall ms", "fps", "hits<=1 texel", "mean err tx");
     for (Method m : allMethods) {
         render::RenderSettings s;
         s.method = m;
+        q.apply(s);
         for (int i = 0; i < 2; ++i) renderer.render(s, target.framebuffer(), width, height);  // warm-up
         std::vector<double> gpu, wall;
         for (int i = 0; i < frames; ++i) {
@@ -116,6 +136,8 @@ int runBench(const std::string& size, int frames, const std::string& jsonPath) {
     if (!jsonPath.empty()) {
         nlohmann::json doc = {{"size", {width, height}},
                               {"frames", frames},
+                              {"adaptive_steps", q.adaptiveSteps},
+                              {"filtering", q.filtering == "on"},
                               {"gl_renderer", renderer.glRendererName()},
                               {"gl_version", renderer.glVersion()},
                               {"methods", results}};
@@ -128,7 +150,7 @@ int runBench(const std::string& size, int frames, const std::string& jsonPath) {
 // The cone methods' comparison: relief, interval and the cone methods at EL 15, 45 and 90, at the default
 // steps and at equal numbers of depth fetches (each method's main step count tuned so its mean
 // fetches per pixel match relief mapping's at the defaults).
-int runCompare(const std::string& size, int frames, const std::string& jsonPath) {
+int runCompare(const std::string& size, int frames, const std::string& jsonPath, const BenchQuality& q) {
     BenchScene scene(size, jsonPath);
     const int width = scene.width, height = scene.height;
     render::Renderer& renderer = scene.renderer;
@@ -162,6 +184,7 @@ int runCompare(const std::string& size, int frames, const std::string& jsonPath)
                 "eq. steps", "ms", "<=1 tx", "fetches");
     for (double el : {15.0, 45.0, 90.0}) {
         render::RenderSettings base;
+        q.apply(base);
         base.shadows = false;
         base.camera.elevation = el;
         base.method = Method::Relief;
@@ -212,7 +235,8 @@ int runCompare(const std::string& size, int frames, const std::string& jsonPath)
 
 // The seed's Table 1: frame time per number of median-cut lights (demo sky) for relief,
 // interval and relaxed cone stepping, each light with its relief self-shadow.
-int runLightsBench(const std::string& size, int frames, const std::string& jsonPath, const std::string& counts) {
+int runLightsBench(const std::string& size, int frames, const std::string& jsonPath, const std::string& counts,
+                   const BenchQuality& q) {
     std::vector<int> lightCounts;
     for (double c : parseNumberList("--lights", counts, 1, 16, "a list of light counts"))
         if (c < 1 || c > limits::maxMedianCutLights || c != std::floor(c))
@@ -222,6 +246,7 @@ int runLightsBench(const std::string& size, int frames, const std::string& jsonP
     Project lit = scene.project;  // the demo sky at its default sun, floor placement
     lit.probe.demoSky = true;
     lit.render.lighting = LightingMode::LightSet;
+    q.apply(lit.render);
     const Method methods[] = {Method::Relief, Method::Interval, Method::Cone};
     std::printf("Relievo lights bench: %dx%d, demo wall, procedural sky, floor placement, shadows on\n", scene.width, scene.height);
     std::printf("%8s %14s %14s %14s   (ms per frame, median)\n", "lights", "relief", "interval", "cone");
@@ -253,8 +278,10 @@ int runLightsBench(const std::string& size, int frames, const std::string& jsonP
 }
 
 int runBenchCommand(const BenchArgs& a) {
-    if (!a.lights.empty()) return runLightsBench(a.size, a.frames, a.json, a.lights);
-    return a.compare ? runCompare(a.size, a.frames, a.json) : runBench(a.size, a.frames, a.json);
+    if (a.quality.filtering != "on" && a.quality.filtering != "off")
+        throw Error("--filtering: expected on or off, got '" + a.quality.filtering + "'");
+    if (!a.lights.empty()) return runLightsBench(a.size, a.frames, a.json, a.lights, a.quality);
+    return a.compare ? runCompare(a.size, a.frames, a.json, a.quality) : runBench(a.size, a.frames, a.json, a.quality);
 }
 
 }  // namespace
@@ -267,6 +294,12 @@ void addBenchCommand(CLI::App& app, Commands& commands) {
     bench->add_option("--json", a->json, "Also write the results as JSON");
     bench->add_option("--lights", a->lights, "Light counts, e.g. 32,64,128,256,512,1024: the seed's Table 1 (sky probe)");
     bench->add_flag("--compare", a->compare, "Relief, interval and cone methods at EL 15/45/90, default and equal fetches");
+    bench->add_flag("--adaptive-steps", a->quality.adaptiveSteps,
+                    "Linear steps growing toward grazing views, as the studio renders (default: fixed --linear counts)");
+    bench->add_option("--grazing-steps", a->quality.grazingSteps, "With --adaptive-steps: linear steps at grazing incidence")
+        ->check(rangeOf(Param::StepsLinearGrazing))
+        ->capture_default_str();
+    bench->add_option("--filtering", a->quality.filtering, "Filtered lookups: on or off")->capture_default_str();
     commands.push_back({bench, [a] { return runBenchCommand(*a); }, {}});
 }
 

@@ -34,6 +34,9 @@ struct RenderArgs {
     DepthFlags depth;
     std::string method = "relief";
     StepCounts steps;
+    bool fixedSteps = false;
+    int grazingSteps = RenderSettings{}.grazingLinearSteps;
+    std::string filtering = "on";
     std::string camera = "30,60,1.6";
     double fov = 45.0;
     std::string light = "135,45";
@@ -69,6 +72,10 @@ RenderSettings settingsFrom(const RenderArgs& a) {
     if (!m) throw Error("--method: unknown method '" + a.method + "' (one of: " + methodList() + ")");
     s.method = *m;
     s.steps = a.steps;
+    s.adaptiveSteps = !a.fixedSteps;
+    s.grazingLinearSteps = a.grazingSteps;
+    if (a.filtering != "on" && a.filtering != "off") throw Error("--filtering: expected on or off, got '" + a.filtering + "'");
+    s.filtering = a.filtering == "on";
     s.depthScale = a.inputs.depthScale;
     s.tiling = a.inputs.tiling;
     auto cam = parseNumberList("--camera", a.camera, 3, 3, "AZ,EL,DIST (degrees, degrees, plane widths)");
@@ -296,6 +303,14 @@ void addRenderCommand(CLI::App& app, Commands& commands) {
     r->depth.add(render);
     render->add_option("--method", r->method, "One of: " + methodList())->capture_default_str();
     addStepOptions(render, r->steps);
+    render->add_option("--grazing-steps", r->grazingSteps,
+                       "Linear steps at grazing incidence (adaptive steps: --linear straight down, this many toward the horizon)")
+        ->check(rangeOf(Param::StepsLinearGrazing))
+        ->capture_default_str();
+    render->add_flag("--fixed-steps", r->fixedSteps, "Every ray takes --linear steps (no adaptive step count)");
+    render->add_option("--filtering", r->filtering,
+                       "Filtered lookups: mipmapped colour/normal maps and a depth search at the pixel's footprint (on or off)")
+        ->capture_default_str();
     render->add_option("--depth-scale", r->inputs.depthScale, "Relief depth in plane widths")->check(CLI::PositiveNumber)->capture_default_str();
     render->add_option("--camera", r->camera, "AZ,EL,DIST: degrees from +u toward +v, degrees above the plane, plane widths")->capture_default_str();
     render->add_option("--fov", r->fov, "Vertical field of view, degrees")->capture_default_str();

@@ -1,8 +1,13 @@
 // relievo: the studio.
-//   relievo [PROJECT.relievo]         opens a project (none: the demo scene)
-//   relievo --grab OUT.png [PROJECT]  shows the window, renders one refined frame, saves a
-//                                     screenshot of the whole window and exits
+//   relievo [PROJECT.relievo | DEPTH]  opens a project, or an image as the depth map (none: the
+//                                      demo scene)
+//   relievo --grab OUT.png [PROJECT]   shows the window, renders one refined frame, saves a
+//                                      screenshot of the whole window and exits
+// Unsaved work is copied to the recovery folder ($RELIEVO_RECOVERY_DIR, else the application's
+// data folder) every --autosave-interval seconds; after a crash the next start offers it back
+// (--restore-recovery: without asking).
 #include "core/image/ImageIO.hpp"
+#include "ui/Autosave.hpp"
 #include "ui/MainWindow.hpp"
 
 #include <QApplication>
@@ -10,6 +15,7 @@
 #include <QFileInfo>
 #include <QIcon>
 
+#include <algorithm>
 #include <cstdio>
 #include <QSurfaceFormat>
 #include <QTimer>
@@ -45,11 +51,19 @@ int main(int argc, char** argv) {
                                      .arg(relievo::largestMaxImagePixels),
                                  "N");
     QCommandLineOption resetLayout("reset-layout", "Start with the default panel layout.");
+    QCommandLineOption autosaveInterval("autosave-interval",
+                                        "Copy unsaved work to the recovery folder every SECONDS (default 120; 0: never). The "
+                                        "folder is $RELIEVO_RECOVERY_DIR, else the application's data folder.",
+                                        "SECONDS", "120");
+    QCommandLineOption restoreRecovery("restore-recovery",
+                                       "Restore the newest unsaved work left by a session that did not end cleanly, without asking.");
     parser.addOption(grab);
     parser.addOption(grabTimeout);
     parser.addOption(maxPixels);
     parser.addOption(resetLayout);
-    parser.addPositionalArgument("project", "A .relievo project to open.", "[PROJECT]");
+    parser.addOption(autosaveInterval);
+    parser.addOption(restoreRecovery);
+    parser.addPositionalArgument("project", "A .relievo project to open, or an image to open as the depth map.", "[PROJECT | DEPTH]");
     parser.process(app);
 
     // The pixel budget (docs/LIMITS.md): refusals tell how to raise it.
@@ -63,6 +77,13 @@ int main(int argc, char** argv) {
             return 2;
         }
         relievo::setPixelBudget(n, "raise it with a larger relievo --max-pixels");
+    }
+    bool intervalOk = false;
+    const double autosaveSeconds = parser.value(autosaveInterval).toDouble(&intervalOk);
+    if (!intervalOk || !(autosaveSeconds >= 0.0) || autosaveSeconds > 86400.0) {
+        fprintf(stderr, "relievo: --autosave-interval: expected seconds in [0, 86400], got '%s'\n",
+                qPrintable(parser.value(autosaveInterval)));
+        return 2;
     }
     relievo::ui::MainWindow window;
     if (parser.isSet(resetLayout) || parser.isSet(grab)) window.resetLayout();
@@ -80,8 +101,26 @@ int main(int argc, char** argv) {
         }
         timeoutMs = int(seconds * 1000.0);
     }
-    if (!args.isEmpty() && !window.openProject(args.first()) && parser.isSet(grab)) return 1;
+    // A batch run edits nothing: it neither autosaves nor asks about earlier sessions' work.
+    if (!parser.isSet(grab) && autosaveSeconds > 0.0) window.startAutosave(std::max(1, int(autosaveSeconds * 1000.0)));
     window.show();
+    bool restored = false;
+    if (parser.isSet(restoreRecovery)) {
+        restored = window.restoreRecovery();
+        if (!restored && parser.isSet(grab)) return 1;
+    } else {
+        restored = window.offerRecovery();
+    }
+    if (!args.isEmpty()) {
+        const QString& path = args.first();
+        if (restored) {
+            fprintf(stderr, "relievo: not opening '%s': the restored work is open instead\n", qPrintable(path));
+        } else if (QFileInfo(path).suffix().compare("relievo", Qt::CaseInsensitive) == 0 || !QFileInfo(path).isFile()) {
+            if (!window.openProject(path) && parser.isSet(grab)) return 1;
+        } else {
+            window.openImage(path);
+        }
+    }
     if (parser.isSet(grab)) window.grabWhenReadyAndQuit(QFileInfo(parser.value(grab)).absoluteFilePath(), timeoutMs);
     return app.exec();
 }

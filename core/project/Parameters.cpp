@@ -219,6 +219,7 @@ std::vector<Parameter> makeTable() {
         boolean(P::Shadows, "algorithm.shadows", "Self-shadows", view, RELIEVO_NUMBER(render.shadows)),
         real(P::ShadowEpsilon, "algorithm.shadow_epsilon", "Shadow epsilon", -1.0, 1.0, U::ShadowEpsilon, view,
              RELIEVO_NUMBER(render.shadowEpsilon), -1.0, 1.0, 0.001, 4),
+        boolean(P::Filtering, "algorithm.filtering", "Filtered lookups (mipmaps)", view, RELIEVO_NUMBER(render.filtering)),
         enumeration(P::Display, "algorithm.display", "Display", displayTable(), view, RELIEVO_NUMBER(render.display)),
         boolean(P::SplitView, "algorithm.split_view", "Split view", cones, RELIEVO_NUMBER(splitView)),
         enumeration(P::SplitMethod, "algorithm.split_method", "Compare with", methodTable(), cones, RELIEVO_NUMBER(splitMethod)),
@@ -258,6 +259,9 @@ std::vector<Parameter> makeTable() {
         integer(P::StepsIterations, "steps.iterations", "Parallax iterations", 0, maxSteps, U::StepsIterations, view,
                 RELIEVO_NUMBER(render.steps.iterations)),
         integer(P::StepsCone, "steps.cone", "Cone steps", 0, maxSteps, U::StepsCone, view, RELIEVO_NUMBER(render.steps.cone)),
+        boolean(P::StepsAdaptive, "steps.adaptive", "Adaptive linear steps", view, RELIEVO_NUMBER(render.adaptiveSteps)),
+        integer(P::StepsLinearGrazing, "steps.linear_grazing", "Linear steps at grazing angles", 1, maxSteps,
+                U::StepsLinearGrazing, view, RELIEVO_NUMBER(render.grazingLinearSteps)),
 
         real(P::CameraAzimuth, "camera.azimuth", "Camera azimuth", -big, big, U::None, view, RELIEVO_NUMBER(render.camera.azimuth),
              -360.0, 360.0, 5.0, 1, deg),

@@ -78,6 +78,7 @@ enum class UndoId : int {
     PreviewExposure,
     ShadowEpsilon,
     CameraFov,
+    StepsLinearGrazing,
     Zoom = 1000,   // wheel notches in the viewport
     LightWheel,    // wheel notches in light mode
 };
@@ -115,14 +116,14 @@ enum class Param : std::uint8_t {
     // model
     ModelDemo, DepthPath, ColorPath, NormalsPath, ReliefPath, ConePath, Invert, Normalise, Channel, DepthScale, Tiling,
     // algorithm
-    Method, Shadows, ShadowEpsilon, Display, SplitView, SplitMethod,
+    Method, Shadows, ShadowEpsilon, Filtering, Display, SplitView, SplitMethod,
     // lighting (environment)
     LightingMode, ProbePath, DemoSky, SunAzimuth, SunElevation, Turbidity, LightSetPath, LightCount, Markers,
     PreviewExposure, Placement, ProbeRotation, EnvironmentBackground,
     // cone cache references (derived; invalidate nothing)
     RelaxedConeKey, ConservativeConeKey,
     // steps
-    StepsLinear, StepsBinary, StepsSecant, StepsIterations, StepsCone,
+    StepsLinear, StepsBinary, StepsSecant, StepsIterations, StepsCone, StepsAdaptive, StepsLinearGrazing,
     // camera
     CameraAzimuth, CameraElevation, CameraDistance, CameraFov, CameraPanX, CameraPanY,
     // light and material

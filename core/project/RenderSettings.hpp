@@ -44,9 +44,26 @@ enum class LightingMode { PointLight, LightSet, SH9 };
 // What the viewport shows: the lit result, or one of the inputs at the method's hit point.
 enum class DisplayMode { Shaded, Albedo, Normals, Depth, HitSteps };
 
+// Linear steps that grow toward grazing views (ALGORITHMS.md §3.7): n = mix(grazing, normal,
+// cos θ_V), rounded, with `normal` = StepCounts::linear (the count straight down) and `grazing`
+// the count as the ray approaches the plane. The GPU computes the same in 32-bit floats.
+inline int adaptiveLinearSteps(int normal, int grazing, double cosTheta) {
+    const double c = cosTheta < 0.0 ? 0.0 : (cosTheta > 1.0 ? 1.0 : cosTheta);
+    const double n = grazing + (normal - grazing) * c;
+    return int(n + 0.5) < 1 ? 1 : int(n + 0.5);
+}
+
 struct RenderSettings {
     Method method = Method::Relief;
     StepCounts steps;
+    // Adaptive linear steps (on by default): steps.linear straight down, grazingLinearSteps at
+    // grazing incidence; off, every ray takes steps.linear (the seed's fixed count).
+    bool adaptiveSteps = true;
+    int grazingLinearSteps = 64;
+    // Filtered lookups at every scale (ALGORITHMS.md §3.10): mipmapped, trilinear and
+    // anisotropic colour and normal maps, and the depth search of the linear-search methods at
+    // the level of detail of the pixel's footprint. Off: level 0 everywhere, as before.
+    bool filtering = true;
     double depthScale = 0.075;
     bool tiling = false;
     bool shadows = true;

@@ -117,9 +117,32 @@ private slots:
         // One maximum per quantity: the table's are core/Limits.hpp's.
         QCOMPARE(parameter(Param::LightCount).max, double(limits::maxMedianCutLights));
         QCOMPARE(parameter(Param::StepsBinary).max, double(limits::maxBinarySteps));
-        for (Param s : {Param::StepsLinear, Param::StepsSecant, Param::StepsIterations, Param::StepsCone})
+        for (Param s : {Param::StepsLinear, Param::StepsSecant, Param::StepsIterations, Param::StepsCone, Param::StepsLinearGrazing})
             QCOMPARE(parameter(s).max, double(limits::maxStepCount));
         QCOMPARE(parameter(Param::LightCount).uiMax, parameter(Param::LightCount).max);
+    }
+
+    // The adaptive step count runs from the normal-incidence count straight down to the grazing
+    // count at the horizon, monotonically, and never below one step.
+    void adaptiveStepCountsSpanTheirRange() {
+        const RenderSettings d;
+        QVERIFY(d.adaptiveSteps && d.filtering);
+        QVERIFY(d.grazingLinearSteps > d.steps.linear);
+        QCOMPARE(adaptiveLinearSteps(10, 48, 1.0), 10);
+        QCOMPARE(adaptiveLinearSteps(10, 48, 0.0), 48);
+        QCOMPARE(adaptiveLinearSteps(10, 48, 0.5), 29);
+        QCOMPARE(adaptiveLinearSteps(10, 48, 2.0), 10);  // clamped
+        QCOMPARE(adaptiveLinearSteps(1, 1, 0.3), 1);
+        int previous = adaptiveLinearSteps(10, 48, 0.0);
+        for (int i = 1; i <= 100; ++i) {
+            const int n = adaptiveLinearSteps(10, 48, i / 100.0);
+            QVERIFY(n <= previous && n >= 10);
+            previous = n;
+        }
+        QCOMPARE(findParameter("steps.adaptive"), &parameter(Param::StepsAdaptive));
+        QCOMPARE(findParameter("steps.linear_grazing"), &parameter(Param::StepsLinearGrazing));
+        QCOMPARE(findParameter("algorithm.filtering"), &parameter(Param::Filtering));
+        QCOMPARE(parameter(Param::StepsLinearGrazing).defaultValue(), double(d.grazingLinearSteps));
     }
 
     void enumTablesRoundTrip() {
@@ -208,6 +231,8 @@ private slots:
         refuse(R"({"format": 1, "lighting": {"light_count": 5000}})", "'lighting.light_count' must be between 1 and 4096, it is 5000");
         refuse(R"({"format": 1, "steps": {"binary": 31}})", "'steps.binary' must be between 0 and 30, it is 31");
         refuse(R"({"format": 1, "steps": {"linear": 2.5}})", "'steps.linear' must be a whole number");
+        refuse(R"({"format": 1, "steps": {"linear_grazing": 0}})", "'steps.linear_grazing' must be between 1 and 1024");
+        refuse(R"({"format": 1, "steps": {"adaptive": 1}})", "'steps.adaptive' must be true or false");
         refuse(R"({"format": 1, "algorithm": {"method": "magic"}})", "'algorithm.method' is not a known method: 'magic'");
         refuse(R"({"format": 1, "display": {"tonemap": "filmic"}})", "'display.tonemap' is not a known tone curve: 'filmic'");
         refuse(R"({"format": 1, "lighting": {"mode": "sun"}})", "'lighting.mode' must be point, lights or sh9, it is 'sun'");

@@ -17,3 +17,6 @@ relievo_add_test(tst_background SOURCES tst_background.cpp LIBS relievo_headless
 set_target_properties(tst_background PROPERTIES AUTOMOC ON)
 relievo_add_test(tst_renderer SOURCES tst_renderer.cpp LIBS relievo_headless relievo_glad)
 set_target_properties(tst_renderer PROPERTIES AUTOMOC ON)
+# Mipmapped lookups at every scale and adaptive linear steps (ALGORITHMS.md §3.7, §3.10).
+relievo_add_test(tst_filtering SOURCES tst_filtering.cpp LIBS relievo_headless)
+set_target_properties(tst_filtering PROPERTIES AUTOMOC ON)

@@ -26,6 +26,10 @@ render::RenderSettings settingsAt(Method m, double elevation) {
     s.camera.azimuth = 30.0;
     s.camera.distance = 1.6;
     s.shadows = false;
+    // The exact intersection and the CPU twins are level 0's, with fixed step counts:
+    // tst_filtering covers the footprint's level of detail and the adaptive counts.
+    s.filtering = false;
+    s.adaptiveSteps = false;
     return s;
 }
 

@@ -22,3 +22,25 @@ set_target_properties(tst_grab PROPERTIES AUTOMOC ON)
 target_compile_definitions(tst_grab PRIVATE RELIEVO_STUDIO="$<TARGET_FILE:relievo>")
 add_dependencies(tst_grab relievo)
 set_tests_properties(tst_grab PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 900)
+# The studio at 1280x720: every control reachable, stable sizes, the probe preview at 2:1, explicit shortcuts, tooltips.
+relievo_add_test(tst_layout SOURCES tst_layout.cpp LIBS relievo_ui)
+set_target_properties(tst_layout PROPERTIES AUTOMOC ON)
+set_tests_properties(tst_layout PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 300)
+# Crash recovery: the real studio (a separate process) is killed and its unsaved work restored.
+relievo_add_test(tst_autosave SOURCES tst_autosave.cpp LIBS relievo_ui)
+set_target_properties(tst_autosave PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_autosave PRIVATE RELIEVO_STUDIO="$<TARGET_FILE:relievo>")
+add_dependencies(tst_autosave relievo)
+set_tests_properties(tst_autosave PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 300)
+# The Model panel (channel box, clear buttons, drops, dialog filters, cone row) with a document
+# and scheduler, without the main window; under Xvfb like the other widget suites.
+relievo_add_test(tst_modelpanel SOURCES tst_modelpanel.cpp LIBS relievo_ui)
+set_target_properties(tst_modelpanel PROPERTIES AUTOMOC ON)
+set_tests_properties(tst_modelpanel PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 600)
+# Progressive light-set frames: the GUI thread never blocks (a watchdog: run it alone), and the
+# finished picture equals relievo-cli's one-pass render.
+relievo_add_test(tst_progressive SOURCES tst_progressive.cpp LIBS relievo_ui)
+set_target_properties(tst_progressive PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_progressive PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
+add_dependencies(tst_progressive relievo-cli)
+set_tests_properties(tst_progressive PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 600 RUN_SERIAL TRUE)

@@ -131,6 +131,21 @@ private slots:
         QCOMPARE(grab(file, {"--max-pixels", "lots"}).exitCode, 2);
     }
 
+    // An image on the command line is opened as the depth map.
+    void depthImageOnTheCommandLine() {
+        QFile::remove(tmp.filePath("shot.png"));
+        const Run r = grab(demoFiles());
+        QVERIFY(r.finished);
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QVERIFY(!QImage(tmp.filePath("shot.png")).isNull());
+        const Run missing = grab(tmp.filePath("nowhere.png"));
+        QCOMPARE(missing.exitCode, 1);
+        QVERIFY2(missing.err.contains("nowhere.png"), qPrintable(missing.err));
+        const Run badInterval = grab(demoFiles(), {"--autosave-interval", "often"});
+        QCOMPARE(badInterval.exitCode, 2);
+        QVERIFY2(badInterval.err.contains("--autosave-interval"), qPrintable(badInterval.err));
+    }
+
     void goodProjectIsGrabbed() {
         Project p;
         p.model.demo = false;

@@ -1,8 +1,9 @@
 // The studio's pipeline without widgets or a display (QT_QPA_PLATFORM=offscreen): the document,
 // its change sets and undo merging, and the scheduler. Changing a parameter runs exactly the
-// jobs its `invalidates` set names; a superseded job's result never lands; a 4096² depth map
-// loads without blocking the GUI thread (the one wall-clock check: a 5 ms watchdog timer must
-// never see a gap of 50 ms).
+// jobs its `invalidates` set names; a superseded job's result never lands; a cancelled cone map
+// stays cancelled through view changes until its key changes or the user asks again; jobs run
+// below the GUI thread's priority; a 4096² depth map loads without blocking the GUI thread (the
+// one wall-clock check: a 5 ms watchdog timer must never see a gap of 50 ms).
 #include "core/cones/ConeMapFile.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/lighting/LightSet.hpp"
@@ -12,6 +13,7 @@
 #include "ui/Document.hpp"
 #include "ui/JobManager.hpp"
 #include "ui/Scheduler.hpp"
+#include "ui/StatusText.hpp"
 
 #include <QElapsedTimer>
 #include <QFile>
@@ -21,8 +23,16 @@
 #include <QtTest>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
+#include <mutex>
+#include <set>
+
+#ifdef __linux__
+#include <sys/resource.h>
+#include <unistd.h>
+#endif
 
 using namespace relievo;
 using namespace relievo::ui;
@@ -54,6 +64,13 @@ class SchedulerTest : public QObject {
 
     std::string file(const char* name) { return tmp.filePath(name).toStdString(); }
     void waitReady(int ms = 120000) { QTRY_VERIFY_WITH_TIMEOUT(scheduler->ready() && !jobs->busy(), ms); }
+    // What the Jobs panel's Cancel does, for the running jobs whose name starts with `name`.
+    int cancelJobs(const QString& name) {
+        int n = 0;
+        for (const auto& [id, job] : jobs->jobs())
+            if (job.name.startsWith(name)) jobs->cancel(id), ++n;
+        return n;
+    }
 
     // A file model with cone methods on both sides of the split (both cone kinds live) and the
     // demo sky with few lights.
@@ -106,6 +123,8 @@ private slots:
         writeImage(file("probe.exr"), probe);
         writeImage(file("probe2.exr"), probe2);
         saveLightSetJson(medianCut(probe, 4).lights, file("lights.json"));
+        // The cancel tests' model: its cone map takes long enough to be stopped while it runs.
+        writeImage(file("cones.png"), wavyDepth(512, 0.07, 0.05), {PixelFormat::UInt16, {}});
         // The 4096² depth map of the responsiveness test (16-bit PNG, as photogrammetry gives).
         writeImage(file("big.png"), wavyDepth(4096, 0.01, 0.013), {PixelFormat::UInt16, {}});
     }
@@ -364,6 +383,200 @@ private slots:
         QCOMPARE(m->model.depthHash, hashDepth(m->model.depth));  // computed in the job
         QVERIFY(!m->depthThumb.isNull());
         QCOMPARE(scheduler->scene()->textures->normals.width, 4096);
+    }
+
+    // The user cancels a cone map: it stays cancelled through zooms, orbits, framing, undo and
+    // other products' jobs (no job starts), and the view can say so; a change of its key (tiling)
+    // starts it again, and so does Compute (Scheduler::compute) or choosing a cone method anew.
+    void cancelledConeMapStaysCancelledUntilAskedAgain() {
+        Project p;
+        p.model.demo = false;
+        p.model.depthPath = file("cones.png");
+        p.render.method = Method::Relief;
+        doc->reset(p, QString());
+        waitReady();
+        QCOMPARE(scheduler->coneState(ConeKind::Relaxed), ProductState::NotNeeded);
+        QCOMPARE(coneStatusText(*scheduler, Method::Relief, Method::Relief), QString());
+
+        // Choosing the cone method starts the map; the user cancels it at once (as the Jobs
+        // panel's Cancel does), so that it cannot have finished.
+        scheduler->clearStartedJobs();
+        QSignalSpy states(scheduler.get(), &Scheduler::productStateChanged);
+        doc->setParameter(Param::Method, double(int(Method::Cone)));
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({JobKind::RelaxedCones}));
+        QCOMPARE(scheduler->coneState(ConeKind::Relaxed), ProductState::Running);
+        QCOMPARE(coneStatusText(*scheduler, Method::Interval, Method::Cone), QString("interval until the cone map is ready"));
+        QCOMPARE(cancelJobs("Cone map"), 1);
+        QTRY_VERIFY_WITH_TIMEOUT(!jobs->busy(), 60000);
+        QCOMPARE(scheduler->coneState(ConeKind::Relaxed), ProductState::Cancelled);
+        QVERIFY(scheduler->cancelled(ConeKind::Relaxed));
+        QVERIFY(!scheduler->cancelled(ConeKind::Conservative));
+        QVERIFY(!scheduler->cone(ConeKind::Relaxed));
+        QVERIFY2(scheduler->ready(), "a cancelled product is settled: nothing is awaited");
+        QVERIFY(states.count() >= 2);  // started, cancelled
+        QCOMPARE(coneStatusText(*scheduler, Method::Interval, Method::Cone), QString("cone map cancelled — interval shown"));
+        QCOMPARE(coneStatusText(*scheduler, Method::Cone, Method::Cone), QString());  // nothing substituted
+
+        // View changes: wheel notches (one merged undo step), an orbit drag, framing, exposure,
+        // steps, the light, and undoing some of them.
+        scheduler->clearStartedJobs();
+        for (int i = 0; i < 5; ++i) {
+            OrbitCamera cam = doc->project().render.camera;
+            cam.distance *= 0.9;
+            doc->setViewWithoutUndo(cam, doc->project().render.light);
+            doc->commitView("Zoom", UndoId::Zoom);
+            QCoreApplication::processEvents();
+        }
+        for (int i = 1; i <= 5; ++i) {
+            OrbitCamera cam = doc->project().render.camera;
+            cam.azimuth += 3 * i;
+            cam.elevation = std::min(cam.elevation + 2, 89.0);
+            doc->setViewWithoutUndo(cam, doc->project().render.light);
+            QCoreApplication::processEvents();
+        }
+        doc->commitView("Move camera");
+        doc->edit("Frame model", [](Project& q) { q.render.camera.panX = q.render.camera.panY = 0.0, q.render.camera.distance = 2.0; });
+        doc->setParameter(Param::Exposure, 1.5);
+        doc->setParameter(Param::StepsCone, 20);
+        doc->setParameter(Param::LightAzimuth, 75.0);
+        doc->undoStack()->undo();
+        doc->undoStack()->undo();
+        QCoreApplication::processEvents();
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({}));
+        QVERIFY(scheduler->cancelled(ConeKind::Relaxed));
+
+        // Another product's job starting and landing (the environment) does not restart it.
+        doc->edit("sky", [](Project& q) {
+            q.probe.demoSky = true;
+            q.probe.lightCount = 8;
+        });
+        waitReady();
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({JobKind::Environment, JobKind::ProbePreview}));
+        QVERIFY(scheduler->cancelled(ConeKind::Relaxed));
+
+        // A change of the cone map's key (tiling) is a new map: it starts.
+        scheduler->clearStartedJobs();
+        doc->setParameter(Param::Tiling, 1.0);
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({JobKind::Normals, JobKind::RelaxedCones}));
+        QCOMPARE(scheduler->coneState(ConeKind::Relaxed), ProductState::Running);
+        QCOMPARE(cancelJobs("Cone map"), 1);
+        QTRY_VERIFY_WITH_TIMEOUT(!jobs->busy(), 60000);
+        QVERIFY(scheduler->cancelled(ConeKind::Relaxed));
+
+        // Away to a method without cones and back: choosing the cone method asks again.
+        scheduler->clearStartedJobs();
+        doc->setParameter(Param::Method, double(int(Method::Relief)));
+        QCOMPARE(scheduler->coneState(ConeKind::Relaxed), ProductState::NotNeeded);
+        doc->setParameter(Param::Method, double(int(Method::ConeSecant)));  // relaxed cones too
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({JobKind::RelaxedCones}));
+        QCOMPARE(cancelJobs("Cone map"), 1);
+        QTRY_VERIFY_WITH_TIMEOUT(!jobs->busy(), 60000);
+        QVERIFY(scheduler->cancelled(ConeKind::Relaxed));
+
+        // Compute: the user asks again; the map lands.
+        scheduler->clearStartedJobs();
+        scheduler->compute(coneJob(ConeKind::Relaxed));
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({JobKind::RelaxedCones}));
+        waitReady();
+        QCOMPARE(scheduler->coneState(ConeKind::Relaxed), ProductState::Ready);
+        QVERIFY(scheduler->cone(ConeKind::Relaxed));
+        QCOMPARE(scheduler->cone(ConeKind::Relaxed)->key, scene::coneKeys(doc->project()).front());
+        QCOMPARE(coneStatusText(*scheduler, Method::Interval, Method::ConeSecant), QString("interval until the cone map is ready"));
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({JobKind::RelaxedCones}));  // and nothing else
+    }
+
+    // A cone map that fails (an exported map of another tiling) says why, as the view says it.
+    void failedConeMapSaysWhy() {
+        waitReady();
+        Project p = base();
+        p.model.colorPath.clear();
+        p.model.conePath = file("cone.exr");  // made without tiling
+        p.render.tiling = true;
+        p.splitView = false;
+        p.render.method = Method::ConeConservative;
+        p.probe = ProbeInputs{};
+        doc->reset(p, QString());
+        waitReady();
+        QCOMPARE(scheduler->coneState(ConeKind::Conservative), ProductState::Failed);
+        QVERIFY2(scheduler->failure(JobKind::ConservativeCones).contains("non-tiling"),
+                 qPrintable(scheduler->failure(JobKind::ConservativeCones)));
+        const QString text = coneStatusText(*scheduler, Method::Interval, Method::ConeConservative);
+        QVERIFY2(text.startsWith("cone map failed: ") && text.contains("non-tiling") && text.endsWith("interval shown"), qPrintable(text));
+        // Not retried by a zoom.
+        scheduler->clearStartedJobs();
+        OrbitCamera cam = doc->project().render.camera;
+        cam.distance *= 0.8;
+        doc->setViewWithoutUndo(cam, doc->project().render.light);
+        doc->commitView("Zoom", UndoId::Zoom);
+        QCOMPARE(jobList(scheduler->startedJobs()), jobList({}));
+    }
+
+    // The studio's message for a colour image read as depth names the panel's channel box, not
+    // the command line's --channel.
+    void channelHintNamesThePanel() {
+        waitReady();
+        Image colour(16, 16, 3);
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 16; ++x) colour.at(x, y, 0) = x / 15.0f, colour.at(x, y, 1) = 0.5f, colour.at(x, y, 2) = y / 15.0f;
+        writeImage(file("colour-as-depth.png"), colour, {PixelFormat::UInt8, {}});
+        QSignalSpy failed(scheduler.get(), &Scheduler::requestFailed);
+        scheduler->requestModel("open", [&](Project& q) {
+            q.model.demo = false;
+            q.model.depthPath = file("colour-as-depth.png");
+        });
+        waitReady();
+        QTRY_VERIFY(!scheduler->requestPending());
+        QCOMPARE(failed.count(), 1);
+        const QString message = failed.at(0).at(0).toString();
+        QVERIFY2(message.contains("colour-as-depth.png") && message.contains("Channel box") && !message.contains("--channel"),
+                 qPrintable(message));
+        QVERIFY(scheduler->failedRequest());
+        QCOMPARE(scheduler->failedRequest()->depthPath, file("colour-as-depth.png"));
+        QCOMPARE(studioErrorText("x: no depth map given (use --depth, --relief or --demo)"),
+                 QString("x: no depth map given (choose one in the Model panel, or use the demo wall)"));
+    }
+
+    // A job's thread, and every TBB worker of the parallel loop it runs, are below the GUI
+    // thread's priority (nice), so a cone map on every core leaves the view its frames.
+    void jobsRunBelowTheGuiThread() {
+#ifndef __linux__
+        QSKIP("thread nice values are Linux's");
+#else
+        const int gui = getpriority(PRIO_PROCESS, id_t(::gettid()));
+        struct Spy : Progress {
+            Progress& inner;
+            mutable std::mutex mutex;
+            mutable std::set<pid_t> threads;
+            mutable int lowest = 100;  // the smallest nice value seen (the highest priority)
+            explicit Spy(Progress& p) : inner(p) {}
+            void report(double f) override { inner.report(f); }
+            bool cancelled() const override {  // polled from every thread of the loop
+                const pid_t tid = ::gettid();
+                const int nice = getpriority(PRIO_PROCESS, id_t(tid));
+                std::lock_guard<std::mutex> lock(mutex);
+                threads.insert(tid);
+                lowest = std::min(lowest, nice);
+                return inner.cancelled();
+            }
+        };
+        std::optional<std::pair<int, int>> seen;  // lowest nice, threads
+        const Image depth = wavyDepth(384, 0.09, 0.04);
+        jobs->start<std::pair<int, int>>(
+            "priority probe",
+            [depth](Progress& pr) {
+                Spy spy(pr);
+                computeConeMap(depth, ConeMapOptions{}, &spy);
+                std::lock_guard<std::mutex> lock(spy.mutex);
+                return std::pair<int, int>(spy.lowest, int(spy.threads.size()));
+            },
+            [&](std::pair<int, int> r) { seen = r; });
+        QTRY_VERIFY_WITH_TIMEOUT(seen.has_value(), 120000);
+        qInfo("GUI thread nice %d; job threads: %d, lowest nice %d", gui, seen->second, seen->first);
+        QVERIFY2(seen->first >= std::max(gui, JobManager::backgroundNice),
+                 qPrintable(QString("a job thread ran at nice %1 (GUI thread %2)").arg(seen->first).arg(gui)));
+        if (QThread::idealThreadCount() > 1)
+            QVERIFY2(seen->second >= 2, "the cone map's loop ran on the job's thread and at least one TBB worker");
+#endif
     }
 
     // The user stops a load: the previous model stays and the load is not restarted by later

@@ -5,6 +5,7 @@
 #include "core/image/ColorMap.hpp"
 #include "core/cones/ConeMapFile.hpp"
 #include "core/image/DepthMap.hpp"
+#include "ui/Autosave.hpp"
 #include "ui/Document.hpp"
 #include "ui/JobManager.hpp"
 #include "ui/MainWindow.hpp"
@@ -25,6 +26,7 @@
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QSurfaceFormat>
+#include <QSysInfo>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -579,6 +581,67 @@ private slots:
         QVERIFY(!second.findChild<QDockWidget*>("jobsDock")->isFloating());
         QTRY_VERIFY_WITH_TIMEOUT(second.modelReady() && !second.jobs()->busy(), 60000);
         w->show();
+    }
+
+    // After a crash the next start offers the work back: Discard deletes it for good, Restore
+    // brings it back as unsaved work of the document it was a copy of.
+    void recoveryIsOfferedAfterACrash() {
+        const QString dir = here("recovery");
+        // What a killed session leaves: its copy, and its lock naming a process that is gone.
+        auto leaveOrphan = [&](float exposure, const QString& documentPath) {
+            Document d;
+            Autosave a(&d, dir);
+            if (!a.start()) return QString();
+            d.reset(Project{}, documentPath);
+            d.edit("work", [&](Project& p) { p.render.exposure = exposure; });
+            a.saveNow();
+            const QString copy = a.recoveryFile(), lock = QString(copy).replace(".relievo", ".lock"),
+                          document = QString(copy).replace(".relievo", ".document");
+            QFile::copy(copy, copy + ".keep");
+            QFile::copy(document, document + ".keep");
+            a.stop();  // removes them: put them back
+            QFile::rename(copy + ".keep", copy);
+            QFile::rename(document + ".keep", document);
+            QFile f(lock);
+            if (!f.open(QIODevice::WriteOnly)) return QString();
+            f.write("2147483646\nrelievo\n" + QSysInfo::machineHostName().toUtf8() + "\n");
+            return copy;
+        };
+        const QString unwanted = leaveOrphan(1.5f, QString());
+        QVERIFY(!unwanted.isEmpty());
+        w->setRecoveryDirectory(dir);
+        QStringList questions;
+        w->askRestore = [&](const QString& q) {
+            questions << q;
+            return false;
+        };
+        QVERIFY(!w->offerRecovery());
+        QCOMPARE(questions.size(), 1);
+        QVERIFY2(questions[0].contains("untitled"), qPrintable(questions[0]));
+        QVERIFY2(!QFile::exists(unwanted), "discarded work is deleted");
+        QVERIFY(!w->document()->isModified());
+        QVERIFY(!w->offerRecovery());
+        QCOMPARE(questions.size(), 1);  // nothing left to ask about
+
+        const QString project = here("wall.relievo");
+        const QString kept = leaveOrphan(2.5f, project);
+        QVERIFY(!kept.isEmpty());
+        w->askRestore = [&](const QString& q) {
+            questions << q;
+            return true;
+        };
+        QVERIFY(w->offerRecovery());
+        QCOMPARE(questions.size(), 2);
+        QVERIFY2(questions[1].contains("wall.relievo"), qPrintable(questions[1]));
+        QCOMPARE(w->document()->project().render.exposure, 2.5f);
+        QCOMPARE(w->document()->filePath(), project);
+        QVERIFY(w->document()->isModified());
+        QVERIFY(w->isWindowModified());
+        QVERIFY2(QFile::exists(kept), "this window does not autosave: the copy stays until a session that does takes it");
+        w->askRestore = [](const QString&) { return false; };
+        QVERIFY(!w->offerRecovery());  // discards it
+        QVERIFY(!QFile::exists(kept));
+        w->setRecoveryDirectory(Autosave::defaultDirectory());
     }
 
     void unsavedChangesAskBeforeClosing() {
