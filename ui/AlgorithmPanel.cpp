@@ -19,6 +19,9 @@ AlgorithmPanel::AlgorithmPanel(Document* doc, QWidget* parent)
     QComboBox* method = controls_->combo(Param::Method);
     QCheckBox* shadows = controls_->check(Param::Shadows, tr("Self-shadows"));
     shadows->setToolTip(tr("For the methods that search along the ray"));
+    QCheckBox* filtering = controls_->check(Param::Filtering, tr("Filtered lookups (mipmaps)"));
+    filtering->setToolTip(tr("Colour, normals and depth read at the level matched to each pixel's footprint, so a "
+                             "large map seen whole does not sparkle; off: every lookup reads the full-resolution map"));
     QComboBox* splitMethod = controls_->combo(Param::SplitMethod);
     QCheckBox* split = controls_->check(Param::SplitView, tr("Split view: compare with"));
     QComboBox* display = controls_->combo(Param::Display);
@@ -34,6 +37,7 @@ AlgorithmPanel::AlgorithmPanel(Document* doc, QWidget* parent)
     tone->setToolTip(tr("How radiance maps to the screen: clamp, Reinhard or ACES"));
     form->addRow(tr("Method"), method);
     form->addRow(QString(), shadows);
+    form->addRow(QString(), filtering);
     form->addRow(tr("Display"), display);
     form->addRow(split, splitMethod);
     form->addRow(tr("Exposure"), exposure);

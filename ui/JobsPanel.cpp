@@ -106,6 +106,7 @@ void JobsPanel::rebuild() {
         auto* cancel = new QToolButton;
         cancel->setText(tr("Cancel"));
         cancel->setObjectName(QString("cancel%1").arg(id));
+        cancel->setToolTip(tr("Stop this job; what is shown stays as it was"));
         const int jobId = id;
         connect(cancel, &QToolButton::clicked, this, [this, jobId] { jobs_->cancel(jobId); });
         h->addWidget(name);

@@ -6,6 +6,7 @@
 #include "ui/AlgorithmPanel.hpp"
 #include "ui/Document.hpp"
 #include "ui/JobManager.hpp"
+#include "ui/FileDropEdit.hpp"
 #include "ui/JobsPanel.hpp"
 #include "ui/ModelPanel.hpp"
 #include "ui/ProbePanel.hpp"
@@ -109,6 +110,7 @@ MainWindow::MainWindow(QWidget* parent)
     setAcceptDrops(true);
     setDockNestingEnabled(true);
     viewport_ = new Viewport(doc_, scheduler_, this);
+    viewport_->setFramesNewProjects(true);  // New and the demo wall start framed: the whole model in view
     setCentralWidget(viewport_);
 
     askForMovedFile = [this](const QString& role, const QString& missing) {
@@ -298,11 +300,14 @@ void MainWindow::buildDocks() {
         return d;
     };
     modelPanel_ = new ModelPanel(doc_, scheduler_);
+    connect(modelPanel_, &ModelPanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
     auto* model = dock(modelPanel_, tr("Model"), "modelDock", Qt::LeftDockWidgetArea);
     auto* probe = dock(new ProbePanel(doc_, scheduler_), tr("Probe"), "probeDock", Qt::LeftDockWidgetArea);
     dock(new AlgorithmPanel(doc_), tr("Algorithm"), "algorithmDock", Qt::RightDockWidgetArea);
     dock(new StepsPanel(doc_), tr("Step parameters"), "stepsDock", Qt::RightDockWidgetArea);
-    dock(new JobsPanel(jobs_), tr("Jobs"), "jobsDock", Qt::RightDockWidgetArea);
+    auto* jobsPanel = new JobsPanel(jobs_);
+    jobsPanel->setScheduler(scheduler_);  // cancelled or failed products, each with Compute
+    dock(jobsPanel, tr("Jobs"), "jobsDock", Qt::RightDockWidgetArea);
     tabifyDockWidget(model, probe);
     model->raise();
 }
@@ -498,18 +503,24 @@ void MainWindow::closeEvent(QCloseEvent* e) {
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
-    if (e->mimeData()->hasUrls()) e->acceptProposedAction();
+    // Every drag with data comes in, so that a drop that brings no usable file can say why.
+    if (e->mimeData()) e->acceptProposedAction();
 }
 
 void MainWindow::dropEvent(QDropEvent* e) {
-    const QList<QUrl> urls = e->mimeData()->urls();
-    if (urls.isEmpty() || !urls[0].isLocalFile()) return;
-    const QString path = urls[0].toLocalFile();
+    const FileDropEdit::DropCheck c = FileDropEdit::checkDrop(e->mimeData(), 2);
+    if (!c.refusal.isEmpty()) {
+        statusBar()->showMessage(c.refusal, 10000);
+        e->ignore();
+        return;
+    }
+    const QString path = c.files.front();
     if (path.endsWith(".relievo", Qt::CaseInsensitive)) {
         if (maybeSave()) openProject(path);
     } else {
         // An image dropped on the window is a depth map, a second one its colour map: one request.
-        modelPanel_->setFiles(path, urls.size() > 1 && urls[1].isLocalFile() ? urls[1].toLocalFile() : QString());
+        const auto [depth, colour] = depthAndColour(c.files);
+        modelPanel_->setFiles(depth, colour);
     }
     e->acceptProposedAction();
 }

@@ -156,11 +156,14 @@ ModelPanel::ModelPanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     connect(demo, &QPushButton::clicked, this, [this] {
         scheduler_->requestModel(tr("Use demo scene"), [](Project& p) { p.model = ModelInputs{}; });
     });
+    demo->setToolTip(tr("Back to the procedural brick wall"));
     form->addRow(QString(), demo);
     invert_ = new QCheckBox(tr("Invert (white is high)"));
     normalise_ = new QCheckBox(tr("Normalise min..max to 0..1"));
     invert_->setObjectName(QStringLiteral("invertBox"));
     normalise_->setObjectName(QStringLiteral("normaliseBox"));
+    invert_->setToolTip(tr("For height maps where white is high (depth 0 is the top surface otherwise)"));
+    normalise_->setToolTip(tr("Stretch the file's range to 0…1 (otherwise values outside 0…1 are clamped)"));
     QDoubleSpinBox* depthScale = controls_->real(Param::DepthScale);
     depthScale->setToolTip(tr("Depth of the relief volume in plane widths"));
     form->addRow(QString(), invert_);

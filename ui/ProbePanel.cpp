@@ -57,7 +57,7 @@ ProbePanel::ProbePanel(Document* doc, Scheduler* scheduler, QWidget* parent)
         controls_->onChange({id}, [this, edit, id] { edit->setText(QString::fromStdString(parameter(id).textOf(doc_->project()))); });
         return box;
     };
-    ef->addRow(tr("Probe"), fileRow(Param::ProbePath, tr("Open probe"), tr("HDR probes (*.exr *.hdr *.tif *.tiff)"),
+    ef->addRow(tr("Probe"), fileRow(Param::ProbePath, tr("Open probe"), tr("HDR probes (*.exr *.hdr *.tif *.tiff)") + QStringLiteral(";;") + imageFileFilter(),
                                     tr("A latitude-longitude HDR probe (EXR, .hdr, float TIFF), twice as wide as tall; "
                                        "drop one here"),
                                     [](Project& p, const std::string& f) {

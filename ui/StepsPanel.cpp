@@ -4,6 +4,7 @@
 #include "ui/Document.hpp"
 #include "ui/ParameterControls.hpp"
 
+#include <QCheckBox>
 #include <QFormLayout>
 #include <QPushButton>
 #include <QSpinBox>
@@ -17,12 +18,19 @@ StepsPanel::StepsPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(d
     QSpinBox* secant = controls_->integer(Param::StepsSecant);
     QSpinBox* iterations = controls_->integer(Param::StepsIterations);
     QSpinBox* cone = controls_->integer(Param::StepsCone);
+    QCheckBox* adaptive = controls_->check(Param::StepsAdaptive, tr("More linear steps toward grazing views"));
+    QSpinBox* grazing = controls_->integer(Param::StepsLinearGrazing);
+    adaptive->setToolTip(tr("Linear steps grow from Linear (seen straight down) to Linear (grazing) as the view "
+                            "flattens (mixed by |V·N|); off: Linear at every angle, as the benchmarks use"));
+    grazing->setToolTip(tr("Linear steps of a ray along the plane, with adaptive steps on"));
     cone->setToolTip(tr("Cone steps (cone, cone-secant, cone-conservative)"));
     linear->setToolTip(tr("Linear search steps (linear, relief, interval; the cone methods' fallback)"));
     binary->setToolTip(tr("Binary halvings (binary, relief)"));
     secant->setToolTip(tr("Secant steps (interval)"));
     iterations->setToolTip(tr("Parallax iterations (iterative parallax)"));
     form->addRow(tr("Linear"), linear);
+    form->addRow(QString(), adaptive);
+    form->addRow(tr("Linear (grazing)"), grazing);
     form->addRow(tr("Binary"), binary);
     form->addRow(tr("Secant"), secant);
     form->addRow(tr("Parallax iterations"), iterations);
@@ -32,13 +40,19 @@ StepsPanel::StepsPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(d
     form->addRow(QString(), reset);
     setLayout(form);
     connect(reset, &QPushButton::clicked, this, [this] {
-        doc_->edit(tr("Restore default steps"), [](Project& p) { p.render.steps = StepCounts{}; });
+        doc_->edit(tr("Restore default steps"), [](Project& p) {
+            p.render.steps = StepCounts{};
+            p.render.adaptiveSteps = RenderSettings{}.adaptiveSteps;
+            p.render.grazingLinearSteps = RenderSettings{}.grazingLinearSteps;
+        });
     });
     // Grey out the kinds of step that neither shown method uses.
-    controls_->onChange({Param::Method, Param::SplitView, Param::SplitMethod}, [=, this] {
+    controls_->onChange({Param::Method, Param::SplitView, Param::SplitMethod, Param::StepsAdaptive}, [=, this] {
         const Project& p = doc_->project();
         auto used = [&](StepKind k) { return methodUses(p.render.method, k) || (p.splitView && methodUses(p.splitMethod, k)); };
         linear->setEnabled(used(StepKind::Linear));
+        adaptive->setEnabled(used(StepKind::Linear));
+        grazing->setEnabled(used(StepKind::Linear) && p.render.adaptiveSteps);
         binary->setEnabled(used(StepKind::Binary));
         secant->setEnabled(used(StepKind::Secant));
         iterations->setEnabled(used(StepKind::Iterations));

@@ -56,8 +56,8 @@ public:
     // Whole model in view with a margin, for the widget's aspect ratio; elevations under 20°
     // (edge-on) go back to 45°. One undo step.
     void frameModel();
-    // Frames New and demo projects (no saved camera) once their scene is shown. Off by default
-    // for now: tst_studio's picture comparisons assume the default demo camera.
+    // Frames New and demo projects (no saved camera) once their scene is shown (the studio's
+    // window turns it on; off for views built alone, as the tests' fixed cameras expect).
     void setFramesNewProjects(bool on) { framesNewProjects_ = on; }
     // The complete picture read back (for tests and --grab); drives the progressive slices to
     // the end itself when needed.

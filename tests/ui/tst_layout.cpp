@@ -360,28 +360,16 @@ private slots:
         QCOMPARE(doc->project().render.camera.panX, 0.3);
     }
 
-    // Every control of every dock says what it does. Controls of panels this suite's authors
-    // do not own and that have none yet are listed in `known` (printed, not failed): remove
-    // them as their panels get tooltips; any other control without one fails.
+    // Every control of every dock says what it does.
     void everyControlHasATooltip() {
-        const QStringList known = {
-            // ui/ModelPanel.cpp
-            "modelDock: QCheckBox 'Invert (white is high)'",
-            "modelDock: QCheckBox 'Normalise min..max to 0..1'",
-            "modelDock: QPushButton 'Use the demo wall'",
-            // ui/JobsPanel.cpp (only while a job runs)
-        };
-        QStringList missing, stillKnown;
+        QStringList missing;
         for (const char* name : dockNames) {
             QWidget* panel = scrollOf(dock(name))->widget();
             for (QWidget* c : itemsOf(panel)) {
                 if (!isControl(c) || !c->toolTip().isEmpty()) continue;
-                const QString what = QString("%1: %2").arg(name, describe(c));
-                const QString key = what.left(what.lastIndexOf(" ("));  // without the object name
-                (known.contains(key) ? stillKnown : missing) << what;
+                missing << QString("%1: %2").arg(name, describe(c));
             }
         }
-        for (const QString& k : stillKnown) qWarning("still without a tooltip (not this suite's file): %s", qPrintable(k));
         QVERIFY2(missing.isEmpty(), qPrintable("without a tooltip:\n  " + missing.join("\n  ")));
     }
 };

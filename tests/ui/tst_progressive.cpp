@@ -25,6 +25,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTimer>
+#include <QWheelEvent>
 #include <QtTest>
 
 #include <algorithm>
@@ -261,6 +262,46 @@ private slots:
         QCOMPARE(view->lightsTotal(), 512);
         QCOMPARE(view->lightsDone(), 512);
         QVERIFY(view->overlayText().contains("complete"));
+    }
+
+    // Cancel, then zoom (issue 10): the cancelled cone map is not started again by wheel notches
+    // on the view, and the overlay says that interval mapping is shown instead.
+    void cancelledConeMapStaysCancelledThroughZooms() {
+        // A 512² model: its cone map takes long enough to be cancelled while it runs.
+        Image wavy(512, 512, 1);
+        for (int y = 0; y < 512; ++y)
+            for (int x = 0; x < 512; ++x) wavy.at(x, y) = float(0.5 + 0.45 * std::sin(x * 0.07) * std::cos(y * 0.05));
+        writeImage(tmp.filePath("cones.png").toStdString(), wavy, {PixelFormat::UInt16, {}});
+        Project p = doc->project();
+        p.model.depthPath = tmp.filePath("cones.png").toStdString();
+        p.model.colorPath.clear();
+        p.render.lighting = LightingMode::PointLight;
+        p.render.method = Method::Relief;
+        doc->reset(p, QString());
+        waitJobs();
+        scheduler->clearStartedJobs();
+        doc->setParameter(Param::Method, double(int(Method::Cone)));
+        QCOMPARE(scheduler->startedJobs().size(), std::size_t(1));
+        int cancelled = 0;
+        for (const auto& [id, job] : jobs->jobs())
+            if (job.name.startsWith("Cone map")) jobs->cancel(id), ++cancelled;
+        QCOMPARE(cancelled, 1);
+        QTRY_VERIFY_WITH_TIMEOUT(!jobs->busy(), 60000);
+        QVERIFY(scheduler->cancelled(ConeKind::Relaxed));
+        scheduler->clearStartedJobs();
+        const double distance = doc->project().render.camera.distance;
+        for (int i = 0; i < 5; ++i) {
+            const QPointF at = QPointF(view->rect().center());
+            QWheelEvent wheel(at, view->mapToGlobal(at), QPoint(), QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+            QApplication::sendEvent(view.get(), &wheel);
+            QTest::qWait(20);
+        }
+        waitComplete();
+        QVERIFY2(doc->project().render.camera.distance < distance * 0.6, "the wheel zoomed in");
+        QVERIFY2(scheduler->startedJobs().empty(), "a wheel zoom started a job");
+        QVERIFY(scheduler->cancelled(ConeKind::Relaxed));
+        QVERIFY(view->showingSubstitute());
+        QVERIFY2(view->overlayText().contains("cone map cancelled — interval shown"), qPrintable(view->overlayText()));
     }
 };
 

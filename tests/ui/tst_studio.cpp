@@ -42,6 +42,25 @@ double differing(const QImage& a, const QImage& b, int tolerance = 2) {
     return relievo::test::imageDifference(a, b, tolerance).share;
 }
 
+// The share of the model's pixels (those of `a` that are not its background, the corner pixel)
+// where `a` and `b` differ by more than `tolerance`.
+double differingOverModel(const QImage& a, const QImage& b, int tolerance = 2) {
+    const QImage x = a.convertToFormat(QImage::Format_RGB32), y = b.convertToFormat(QImage::Format_RGB32);
+    const QRgb bg = x.pixel(2, 2);
+    qint64 model = 0, differ = 0;
+    for (int j = 0; j < x.height(); ++j)
+        for (int i = 0; i < x.width(); ++i) {
+            const QRgb c = x.pixel(i, j);
+            if (c == bg) continue;
+            ++model;
+            const QRgb d = y.pixel(i, j);
+            if (std::abs(qRed(c) - qRed(d)) > tolerance || std::abs(qGreen(c) - qGreen(d)) > tolerance ||
+                std::abs(qBlue(c) - qBlue(d)) > tolerance)
+                ++differ;
+        }
+    return model ? double(differ) / double(model) : 0.0;
+}
+
 // Mean of each channel over pixels that are not the background.
 std::array<double, 3> meanOverModel(const QImage& img) {
     const QImage x = img.convertToFormat(QImage::Format_RGB32);
@@ -180,7 +199,7 @@ private slots:
         const QImage albedo = show("Albedo");
         const auto a = meanOverModel(albedo);
         QVERIFY2(a[0] > a[2] + 30, "the demo bricks are red");
-        QVERIFY(differing(albedo, shaded) > 0.2);
+        QVERIFY(differingOverModel(albedo, shaded) > 0.2);
         const QImage heat10 = show("Hit steps");
         w->document()->edit("more steps", [](Project& p) { p.render.steps.linear = 40; });
         const QImage heat40 = show("Hit steps");
@@ -436,7 +455,7 @@ private slots:
         waitIdle();
         QVERIFY(w->viewport()->hasEnvironment());
         const QImage skyLit = frame();
-        QVERIFY(differing(skyLit, pointLit) > 0.2);
+        QVERIFY(differingOverModel(skyLit, pointLit) > 0.2);
         const QString file = here("sky.relievo");
         QVERIFY(w->saveProjectAs(file));
         const Project saved = doc->project();
