@@ -297,6 +297,10 @@ void ModelPanel::showChannels() {
             if (name.isEmpty()) name = QString::number(c);
             channel_->addItem(name, name);
         }
+        if (info.channels >= 3) {
+            channel_->addItem(tr("Luminance"), QStringLiteral("L"));
+            channel_->setItemData(channel_->count() - 1, tr("0.2126 R + 0.7152 G + 0.0722 B of the stored values"), Qt::ToolTipRole);
+        }
     }
     if (!current.isEmpty() && channel_->findData(current) < 0)
         channel_->addItem(known ? tr("%1 (not in this file)").arg(current) : current, current);

@@ -83,7 +83,7 @@ std::string largestInputText(const std::vector<std::string>& paths) {
 void DepthFlags::add(CLI::App* app) {
     app->add_flag("--invert", invert, "Depth = 1 - value (for white-is-high height maps)");
     app->add_flag("--normalise", normalise, "Rescale the depth's min..max to [0,1] instead of clamping");
-    app->add_option("--channel", channel, "Depth channel by name or index (R, G, B, A, Y, 0..)");
+    app->add_option("--channel", channel, "Depth channel by name or index (R, G, B, A, Y, 0..), or L for the luminance of R, G, B");
     app->add_option("--max-size", maxSize, "Refuse images with a side over this many pixels")
         ->check(CLI::Range(1, limits::maxImageSide))
         ->capture_default_str();

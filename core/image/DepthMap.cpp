@@ -13,8 +13,23 @@ namespace relievo {
 
 namespace {
 
+// The channel index, or kLuminance for the Rec. 709 luminance of R, G, B.
+constexpr int kLuminance = -1;
+
+bool isLuminance(const std::string& wanted) {
+    std::string w = wanted;
+    std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return w == "l" || w == "luminance";
+}
+
 int resolveChannel(const std::string& name, const Image& img, const std::string& wanted,
                    const std::vector<std::string>& channelNames) {
+    if (!wanted.empty() && isLuminance(wanted)) {
+        if (img.channels < 3)
+            throw Error(quotedPath(name) + ": has " + std::to_string(img.channels) + (img.channels == 1 ? " channel" : " channels") +
+                        "; luminance needs R, G and B");
+        return kLuminance;
+    }
     if (!wanted.empty()) {
         for (int c = 0; c < int(channelNames.size()); ++c)
             if (channelNames[c] == wanted) return c;
@@ -67,7 +82,9 @@ DepthMap depthFromImage(const Image& img, const std::string& name, const DepthOp
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
-            float v = img.at(x, y, ch);
+            // Luminance: Rec. 709 weights on the stored values (heights, not colours: no decoding).
+            const float v = ch == kLuminance ? 0.2126f * img.at(x, y, 0) + 0.7152f * img.at(x, y, 1) + 0.0722f * img.at(x, y, 2)
+                                             : img.at(x, y, ch);
             if (!std::isfinite(v)) {
                 if (bad++ == 0) bx = x, by = y;
                 continue;

@@ -12,7 +12,9 @@ namespace relievo {
 struct DepthOptions {
     bool invert = false;     // for white-is-high height maps: depth = 1 - value
     bool normalise = false;  // rescale min..max to [0,1] instead of clamping
-    std::string channel;     // "" = automatic; else a channel name (R, G, B, A, Y, ...) or index
+    // "" = automatic; else a channel name (R, G, B, A, Y, ...), an index, or L / luminance
+    // (0.2126 R + 0.7152 G + 0.0722 B of the stored values, for images with 3 or more channels).
+    std::string channel;
     ImageLimits limits;
 };
 

@@ -325,6 +325,24 @@ void TestDepth::explicitChannel() {
                 QVERIFY2(dm.depth.at(x, y) == img.at(x, y, want),
                          qPrintable(QStringLiteral("channel '%1' at (%2,%3)").arg(name).arg(x).arg(y)));
     }
+    // Luminance: the Rec. 709 weights on the stored values.
+    for (const char* name : {"L", "luminance"}) {
+        DepthOptions opt;
+        opt.channel = name;
+        const DepthMap dm = loadDepthMap(path, opt);
+        for (int y = 0; y < 4; ++y)
+            for (int x = 0; x < 5; ++x) {
+                const double want = 0.2126 * img.at(x, y, 0) + 0.7152 * img.at(x, y, 1) + 0.0722 * img.at(x, y, 2);
+                QVERIFY2(std::fabs(dm.depth.at(x, y) - want) < 1e-6, qPrintable(QStringLiteral("luminance at (%1,%2)").arg(x).arg(y)));
+            }
+    }
+    // A grey image has no luminance to take.
+    const std::string grey = filePath(dir, "grey.exr");
+    writeImage(grey, Image(3, 3, 1, 0.5f), {PixelFormat::Float, {}});
+    DepthOptions opt;
+    opt.channel = "L";
+    const auto e = errorFrom([&] { loadDepthMap(grey, opt); });
+    QVERIFY2(contains(e, grey) && contains(e, "luminance needs R, G and B"), e ? e->c_str() : "no error");
 }
 
 void TestDepth::explicitChannelFromFileNames() {
