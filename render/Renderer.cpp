@@ -476,7 +476,8 @@ struct Renderer::Impl {
         k.width = w;
         k.height = h;
         k.content = contentGeneration;
-        k.textures = {depthTex.get(), normalTex.get(), colorTex.get(), coneTex[0].get(), coneTex[1].get()};
+        // Only the cone map the method reads: another kind landing does not restart the picture.
+        k.textures = {depthTex.get(), normalTex.get(), colorTex.get(), coneFor(s.method), 0u};
         return k;
     }
 
@@ -660,10 +661,17 @@ struct Renderer::Impl {
         gl().Enablei(GL_BLEND, 0);
         gl().BlendFuncSeparatei(0, GL_ONE, GL_ONE, GL_ONE, GL_ONE);
         gl().BlendEquationSeparatei(0, GL_FUNC_ADD, GL_MAX);
+        struct RestoreState {  // also when the pass throws: later passes expect GL's defaults
+            const GladGLContext& g;
+            ~RestoreState() {
+                g.Disable(GL_BLEND);
+                g.BlendFunc(GL_ONE, GL_ZERO);
+                g.BlendEquation(GL_FUNC_ADD);
+                g.Disable(GL_SCISSOR_TEST);
+            }
+        } restore{gl()};
         reliefPass(v.settings.method, v.settings.tiling, false, v.batchFirst, v.batchEnd, v.lightSet ? orderedLightBuffer.get() : 0,
                    v.workFbo.get());
-        gl().Disable(GL_BLEND);
-        gl().Disable(GL_SCISSOR_TEST);
         gl().Finish();
         calibrate(msSince(start), double(t.width) * t.height, passUnits(v, v.batchEnd - v.batchFirst));
         if (++v.nextTile < v.tilesX * v.tilesY) return;
@@ -690,7 +698,6 @@ struct Renderer::Impl {
         const double fullMs = double(v.w) * v.h * units * nsPerUnit * 1e-6;
         const double scale = std::clamp(std::sqrt(std::min(previewBudgetMs, budgetMs) / std::max(fullMs, 1e-9)), minPreviewScale, 1.0);
         const int pw = std::max(1, int(std::lround(v.w * scale))), ph = std::max(1, int(std::lround(v.h * scale)));
-        const Clock::time_point start = Clock::now();
         if (!v.previewFbo || v.pw != pw || v.ph != ph) {
             v.previewFbo.reset();
             v.preview = makeFloatTarget(pw, ph);
@@ -698,6 +705,7 @@ struct Renderer::Impl {
             v.pw = pw;
             v.ph = ph;
         }
+        const Clock::time_point start = Clock::now();  // the pass, not the target's allocation
         uploadFrameParameters(frameParameters(s, rect, sceneW ? double(sceneH) / sceneW : 1.0));
         clearColor(v.previewFbo.get());
         gl().BindFramebuffer(GL_FRAMEBUFFER, v.previewFbo.get());
@@ -876,7 +884,10 @@ Renderer::ProgressiveStatus Renderer::renderProgressive(const RenderSettings& s,
                                                         const ProgressiveOptions& options) {
     if (!d->ready) throw Error("renderer used before initialize()");
     ProgressiveStatus status;
-    if (rect.width <= 0 || rect.height <= 0) return status;
+    if (rect.width <= 0 || rect.height <= 0) {
+        status.complete = true;  // nothing to draw is drawn
+        return status;
+    }
     if (!hasScene()) throw Error("renderer has no scene");
     if (!canRender(s.method))
         throw Error(std::string("renderer: method '") + std::string(methodName(s.method)) + "' needs a cone map of its kind");

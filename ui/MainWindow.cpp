@@ -241,6 +241,7 @@ bool MainWindow::restoreFrom(const Autosave::Recovery& r) {
     bool relocated = false;
     if (!locateMissingInputs(project, r.file, relocated)) return false;
     doc_->reset(project, r.documentPath);
+    viewport_->keepCamera();  // restored work keeps its camera, even on the untitled demo wall
     doc_->markModified();  // restored work is unsaved work
     // The work now lives in this session's copy; the old one goes once that is written. A
     // session that does not autosave (--grab) leaves it for the next one.

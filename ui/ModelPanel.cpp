@@ -298,7 +298,7 @@ void ModelPanel::showChannels() {
             channel_->addItem(name, name);
         }
         if (info.channels >= 3) {
-            channel_->addItem(tr("Luminance"), QStringLiteral("L"));
+            channel_->addItem(tr("Luminance"), QStringLiteral("luminance"));  // not "L": a file may have an L channel
             channel_->setItemData(channel_->count() - 1, tr("0.2126 R + 0.7152 G + 0.0722 B of the stored values"), Qt::ToolTipRole);
         }
     }

@@ -243,6 +243,9 @@ void Viewport::initializeGL() {
 }
 
 void Viewport::paintGL() {
+    // A grabRefined() request is for this paint only, whatever it ends up drawing.
+    const bool finishPicture = finishPicture_;
+    finishPicture_ = false;
     auto* overlay = findChild<Overlay*>("viewportOverlay");
     overlay->setGeometry(rect());
     if (!glOk_) return;
@@ -261,8 +264,9 @@ void Viewport::paintGL() {
         for (int k = 0; k < 2; ++k) {
             if (!conesPending_[k]) continue;
             const ConeKind kind = k == 0 ? ConeKind::Relaxed : ConeKind::Conservative;
+            // No restart here: a picture restarts when the cone map its method reads changes
+            // (the progressive key holds that texture), not when the other kind lands.
             renderer_->setConeMap(cones_[k] ? cones_[k]->product.cone : Image{}, kind);
-            renderer_->restartProgressive();
             conesPending_[k] = false;
         }
         const qreal dpr = devicePixelRatioF();
@@ -289,9 +293,8 @@ void Viewport::paintGL() {
         // One slice of GL work per paint: the budget is split between the halves of a split view;
         // grabRefined() asks for the whole picture at once.
         render::Renderer::ProgressiveOptions options;
-        options.budgetMilliseconds = finishPicture_ ? std::numeric_limits<double>::infinity() : frameBudgetMs;
-        options.previewOnly = interacting_ && !finishPicture_;
-        finishPicture_ = false;
+        options.budgetMilliseconds = finishPicture ? std::numeric_limits<double>::infinity() : frameBudgetMs;
+        options.previewOnly = interacting_ && !finishPicture;
         std::vector<render::Renderer::ProgressiveStatus> parts;
         if (p.splitView) {
             // Two methods side by side, each a full view of the model (as the seed's figures).
@@ -310,7 +313,10 @@ void Viewport::paintGL() {
         double scale = 1.0, pictureMs = 0.0, fraction = 0.0;
         lightsDone_ = lightsTotal_ = 0;
         lastFrameMs_ = 0.0;
+        bool drew = false;
+        bool first = true;
         for (const auto& part : parts) {
+            drew = drew || part.chunks > 0 || part.restarted;
             restarted = restarted || part.restarted;
             complete = complete && part.complete;
             preview = preview || part.preview;
@@ -318,10 +324,14 @@ void Viewport::paintGL() {
             lastFrameMs_ += part.sliceMilliseconds;
             pictureMs = std::max(pictureMs, part.pictureMilliseconds);
             fraction += part.fraction / double(parts.size());
-            lightsDone_ += part.lightsDone;
-            lightsTotal_ += part.lightsTotal;
+            // The halves of a split view share one light set: the slower half is the progress.
+            lightsDone_ = first ? part.lightsDone : std::min(lightsDone_, part.lightsDone);
+            lightsTotal_ = std::max(lightsTotal_, part.lightsTotal);
+            first = false;
         }
-        slices_ = restarted ? 1 : slices_ + 1;
+        // A repaint of a finished picture (exposure, a hover) is not a slice of it.
+        if (restarted) slices_ = 1;
+        else if (drew) ++slices_;
         complete_ = complete;
         refineFraction_ = fraction;
         lastScale_ = preview ? scale : 1.0;

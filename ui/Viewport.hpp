@@ -59,6 +59,8 @@ public:
     // Frames New and demo projects (no saved camera) once their scene is shown (the studio's
     // window turns it on; off for views built alone, as the tests' fixed cameras expect).
     void setFramesNewProjects(bool on) { framesNewProjects_ = on; }
+    // The document's camera is the user's (restored unsaved work): a pending framing is dropped.
+    void keepCamera() { framePending_ = false; }
     // The complete picture read back (for tests and --grab); drives the progressive slices to
     // the end itself when needed.
     QImage grabRefined();

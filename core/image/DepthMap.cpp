@@ -24,15 +24,16 @@ bool isLuminance(const std::string& wanted) {
 
 int resolveChannel(const std::string& name, const Image& img, const std::string& wanted,
                    const std::vector<std::string>& channelNames) {
-    if (!wanted.empty() && isLuminance(wanted)) {
-        if (img.channels < 3)
-            throw Error(quotedPath(name) + ": has " + std::to_string(img.channels) + (img.channels == 1 ? " channel" : " channels") +
-                        "; luminance needs R, G and B");
-        return kLuminance;
-    }
     if (!wanted.empty()) {
+        // A channel of the file by its name first (a Lab image's "L" is that channel).
         for (int c = 0; c < int(channelNames.size()); ++c)
             if (channelNames[c] == wanted) return c;
+        if (isLuminance(wanted)) {
+            if (img.channels < 3)
+                throw Error(quotedPath(name) + ": has " + std::to_string(img.channels) + (img.channels == 1 ? " channel" : " channels") +
+                            "; luminance needs R, G and B");
+            return kLuminance;
+        }
         static const char* rgba[] = {"R", "G", "B", "A"};
         for (int c = 0; c < 4 && c < img.channels; ++c)
             if (wanted == rgba[c] || (wanted.size() == 1 && std::tolower(static_cast<unsigned char>(wanted[0])) == std::tolower(static_cast<unsigned char>(rgba[c][0]))))

@@ -361,6 +361,14 @@ void TestDepth::explicitChannelFromFileNames() {
     for (int i = 0; i < 16; ++i) QCOMPARE(dm.depth.pixels[i], float(i) / 15.0f);
     opt.channel = "depth";
     for (float v : loadDepthMap(path, opt).depth.pixels) QCOMPARE(v, 0.25f);
+    // A channel named L is that channel, not the luminance.
+    Image lab(4, 4, 3);
+    for (int i = 0; i < 16; ++i) lab.pixels[3 * i] = float(i) / 15.0f, lab.pixels[3 * i + 1] = 0.5f, lab.pixels[3 * i + 2] = 0.75f;
+    const std::string labPath = filePath(dir, "lab.exr");
+    writeImage(labPath, lab, {PixelFormat::Float, {"L", "a", "b"}});
+    opt.channel = "L";
+    const DepthMap l = loadDepthMap(labPath, opt);
+    for (int i = 0; i < 16; ++i) QCOMPARE(l.depth.pixels[i], float(i) / 15.0f);
 }
 
 void TestDepth::unknownChannelRejected() {

@@ -152,7 +152,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(box->findData(QString("A")) >= 0, 10000);
         QVERIFY2(layout->text().contains(QString("RGBA, 8-bit, %1 × %2").arg(W).arg(H)), qPrintable(layout->text()));
         QVERIFY(layout->text().contains("not loaded"));
-        for (const char* c : {"R", "G", "B", "L"}) QVERIFY(box->findData(QString(c)) >= 0);  // L: luminance
+        for (const char* c : {"R", "G", "B", "luminance"}) QVERIFY(box->findData(QString(c)) >= 0);
         QCOMPARE(box->currentData().toString(), QString());  // Auto
 
         const int steps = doc->undoStack()->count();
