@@ -7,3 +7,7 @@ target_link_libraries(relievo-bench-conemap PRIVATE relievo_core benchmark::benc
 # Progressive frames (issue 10): time to the first picture, slice lengths, time to complete.
 add_executable(relievo-bench-progressive bench_progressive.cpp)
 target_link_libraries(relievo-bench-progressive PRIVATE relievo_headless benchmark::benchmark relievo_warnings)
+
+# Geometry images (issue 11): the 4096² grid at k = 4 with tangent frames, ≤ 1 s on 2 cores.
+add_executable(relievo-bench-geometry bench_geometry.cpp)
+target_link_libraries(relievo-bench-geometry PRIVATE relievo_core benchmark::benchmark relievo_warnings)

@@ -10,3 +10,10 @@ add_library(relievo_core STATIC
   scene/Scene.cpp)
 target_include_directories(relievo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relievo_core PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO nlohmann_json::nlohmann_json relievo_warnings)
+# Imported textured meshes, mesh export and adaptive sampling (issue 11).
+find_package(assimp CONFIG REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)
+target_sources(relievo_core PRIVATE geometry/MeshImport.cpp geometry/MeshExport.cpp geometry/Simplify.cpp)
+target_link_libraries(relievo_core PRIVATE assimp::assimp meshoptimizer::meshoptimizer)
+# Geometry images: the grid mesh, tangent frames, the plane as a mesh (issue 11).
+target_sources(relievo_core PRIVATE geometry/GeometryImage.cpp geometry/Tangents.cpp)

@@ -23,3 +23,9 @@ set_target_properties(tst_parameters PROPERTIES AUTOMOC ON)
 # The input gate, all-or-nothing outputs, the pixel budget and light-set number checks (issue 9).
 relievo_add_test(tst_inputs SOURCES tst_inputs.cpp LIBS relievo_core PkgConfig::OIIO)
 set_target_properties(tst_inputs PROPERTIES AUTOMOC ON)
+# Imported meshes, mesh export and adaptive sampling (issue 11).
+relievo_add_test(tst_meshio SOURCES tst_meshio.cpp LIBS relievo_core)
+set_target_properties(tst_meshio PROPERTIES AUTOMOC ON)
+# Geometry images: the grid mesh, holes, tangent frames, uv-to-world scale, bad inputs (issue 11).
+relievo_add_test(tst_geometry SOURCES tst_geometry.cpp LIBS relievo_core)
+set_target_properties(tst_geometry PROPERTIES AUTOMOC ON)
