@@ -17,3 +17,4 @@ target_sources(relievo_core PRIVATE geometry/MeshImport.cpp geometry/MeshExport.
 target_link_libraries(relievo_core PRIVATE assimp::assimp meshoptimizer::meshoptimizer)
 # Geometry images: the grid mesh, tangent frames, the plane as a mesh (issue 11).
 target_sources(relievo_core PRIVATE geometry/GeometryImage.cpp geometry/Tangents.cpp)
+target_sources(relievo_core PRIVATE geometry/DemoModel.cpp)

@@ -29,5 +29,6 @@ void addAlbedoCommand(CLI::App& app, Commands& commands);
 void addRenderCommand(CLI::App& app, Commands& commands);
 void addBenchCommand(CLI::App& app, Commands& commands);
 void addDemoCommand(CLI::App& app, Commands& commands);
+void addMeshCommand(CLI::App& app, Commands& commands);
 
 }  // namespace relievo::cli

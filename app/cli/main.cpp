@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     addRenderCommand(app, commands);
     addBenchCommand(app, commands);
     addDemoCommand(app, commands);
+    addMeshCommand(app, commands);
 
     try {
         app.parse(argc, argv);

@@ -9,3 +9,8 @@ relievo_add_test(tst_cli_io SOURCES tst_cli_io.cpp LIBS relievo_core)
 set_target_properties(tst_cli_io PROPERTIES AUTOMOC ON)
 target_compile_definitions(tst_cli_io PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
 add_dependencies(tst_cli_io relievo-cli)
+# relievo-cli mesh and demo --model: written meshes read back, adaptive bound, bad inputs (issue 11).
+relievo_add_test(tst_cli_mesh SOURCES tst_cli_mesh.cpp LIBS relievo_core)
+set_target_properties(tst_cli_mesh PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_cli_mesh PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
+add_dependencies(tst_cli_mesh relievo-cli)

@@ -29,3 +29,6 @@ set_target_properties(tst_meshio PROPERTIES AUTOMOC ON)
 # Geometry images: the grid mesh, holes, tangent frames, uv-to-world scale, bad inputs (issue 11).
 relievo_add_test(tst_geometry SOURCES tst_geometry.cpp LIBS relievo_core)
 set_target_properties(tst_geometry PROPERTIES AUTOMOC ON)
+# The procedural demo model: the arch hole, positions on the cylinder, outward normals (issue 11).
+relievo_add_test(tst_demomodel SOURCES tst_demomodel.cpp LIBS relievo_core)
+set_target_properties(tst_demomodel PROPERTIES AUTOMOC ON)

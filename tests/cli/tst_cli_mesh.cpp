@@ -1,0 +1,193 @@
+// relievo-cli mesh and demo --model (issue 11): the demo model's five files, the grid mesh
+// written and read back (triangle count, uv), adaptive sampling within its bound against the
+// full-resolution surface, and bad inputs refused with a message and nothing written.
+#include "core/geometry/GeometryImage.hpp"
+#include "core/geometry/MeshImport.hpp"
+#include "core/geometry/Simplify.hpp"
+#include "core/image/Image.hpp"
+#include "core/image/ImageIO.hpp"
+
+#include <QtTest>
+
+#include <QDir>
+#include <QFileInfo>
+#include <QProcess>
+#include <QTemporaryDir>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+using namespace relievo;
+
+namespace {
+
+constexpr int kTimeoutMs = 60000;
+
+struct Run {
+    QString command, out, err;
+    bool finished = false;
+    int exitCode = -1;
+    QString context() const { return "relievo-cli " + command + "\nstdout:\n" + out + "\nstderr:\n" + err; }
+};
+
+Run runCli(const QStringList& args, const QString& dir) {
+    QProcess p;
+    p.setWorkingDirectory(dir);
+    Run r;
+    r.command = args.join(' ');
+    p.start(QStringLiteral(RELIEVO_CLI), args);
+    if (!p.waitForStarted(kTimeoutMs)) return r;
+    r.finished = p.waitForFinished(kTimeoutMs) && p.exitStatus() == QProcess::NormalExit;
+    if (!r.finished) p.kill(), p.waitForFinished(5000);
+    r.exitCode = p.exitCode();
+    r.out = QString::fromLocal8Bit(p.readAllStandardOutput());
+    r.err = QString::fromLocal8Bit(p.readAllStandardError());
+    return r;
+}
+
+// The k = 1 grid over the pixels of the cells that the coarse grid kept (the reference the
+// CLI's adaptive check uses; written here independently from the vertices' texel centres).
+Mesh coveredReference(const GeometryImage& g, const Mesh& coarse) {
+    GeometryImage covered = g;
+    std::vector<std::uint8_t> mask(g.valid.size(), 0);
+    for (std::size_t f = 0; f < coarse.triangleCount(); ++f) {
+        int i0 = g.width, i1 = -1, j0 = g.height, j1 = -1;
+        for (int c = 0; c < 3; ++c) {
+            const glm::vec2 uv = coarse.uvs[coarse.indices[3 * f + c]];
+            const int i = int(std::lround(uv.x * g.width - 0.5)), j = int(std::lround((1.0 - uv.y) * g.height - 0.5));
+            i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j);
+        }
+        for (int j = j0; j <= j1; ++j)
+            for (int i = i0; i <= i1; ++i) mask[g.index(i, j)] = 1;
+    }
+    covered.invalidPixels = 0;
+    for (std::size_t p = 0; p < mask.size(); ++p) {
+        covered.valid[p] = std::uint8_t(covered.valid[p] && mask[p]);
+        covered.invalidPixels += covered.valid[p] ? 0 : 1;
+    }
+    return buildGridMesh(covered, 1);
+}
+
+}  // namespace
+
+class CliMesh : public QObject {
+    Q_OBJECT
+
+    QTemporaryDir m_tmp;
+    QString m_model;  // the demo model's folder, written once
+
+    static void checkSuccess(const Run& r) { QVERIFY2(r.finished && r.exitCode == 0, qPrintable(r.context())); }
+
+    // Non-zero exit, an error line holding `wanted` (alternatives separated by '|'), and the
+    // folder holds no file but `keep`.
+    static void checkRefusal(const Run& r, const QString& dir, const QString& wanted, const QStringList& keep = {}) {
+        QVERIFY2(r.finished, qPrintable("no exit: " + r.context()));
+        QVERIFY2(r.exitCode != 0, qPrintable(r.context()));
+        QVERIFY2(r.err.contains("relievo-cli: error:"), qPrintable(r.context()));
+        bool found = false;
+        for (const QString& w : wanted.split('|')) found = found || r.err.contains(w, Qt::CaseInsensitive);
+        QVERIFY2(found, qPrintable("the error lacks '" + wanted + "': " + r.context()));
+        const QStringList left = QDir(dir).entryList(QDir::Files | QDir::Hidden | QDir::System);
+        QVERIFY2(left == keep, qPrintable("left behind: " + left.join(", ") + "\n" + r.context()));
+    }
+
+    QString freshDir(const QString& name) {
+        const QString dir = m_tmp.filePath(name);
+        if (!QDir().mkpath(dir)) qFatal("cannot create %s", qPrintable(dir));
+        return dir;
+    }
+    std::string geometryPath() const { return (m_model + "/model_geometry.exr").toStdString(); }
+
+private slots:
+    void initTestCase() {
+        QVERIFY(m_tmp.isValid());
+        m_model = m_tmp.filePath("model");
+        const Run r = runCli({"demo", "--model", m_model}, m_tmp.path());
+        checkSuccess(r);
+    }
+
+    void demoModelFiles() {
+        const QStringList files = QDir(m_model).entryList(QDir::Files | QDir::Hidden);
+        QCOMPARE(files, (QStringList{"model.mtl", "model.obj", "model_color.png", "model_depth.png", "model_geometry.exr"}));
+        const ImageInfo g = probeImage(geometryPath());
+        QCOMPARE(g.channels, 4);
+        const ImageInfo d = probeImage((m_model + "/model_depth.png").toStdString());
+        const ImageInfo c = probeImage((m_model + "/model_color.png").toStdString());
+        QCOMPARE(d.width, g.width);
+        QVERIFY(d.height == g.height && c.width == g.width && c.height == g.height);
+        QFile mtl(m_model + "/model.mtl");
+        QVERIFY(mtl.open(QIODevice::ReadOnly));
+        QVERIFY(mtl.readAll().contains("map_Kd model_color.png"));
+        // The OBJ is the geometry image's grid at triangle size 8, so it shares the maps' uv.
+        const GeometryImage gi = loadGeometryImage(geometryPath());
+        QVERIFY(gi.invalidPixels > 0);
+        const Mesh grid = buildGridMesh(gi, 8);
+        const ImportedMesh obj = importMesh((m_model + "/model.obj").toStdString());
+        QCOMPARE(obj.mesh.triangleCount(), grid.triangleCount());
+        QCOMPARE(QFileInfo(QString::fromStdString(obj.texturePath)).fileName(), QStringLiteral("model_color.png"));
+        QVERIFY(maxDistanceToReference(obj.mesh, grid) < 1e-5 && maxDistanceToReference(grid, obj.mesh) < 1e-5);
+        // The plane demo is unchanged.
+        const QString plane = freshDir("plane");
+        checkSuccess(runCli({"demo", "-o", plane}, plane));
+        QCOMPARE(QDir(plane).entryList(QDir::Files), (QStringList{"demo_color.png", "demo_depth.png"}));
+    }
+
+    void gridMeshReadsBack() {
+        const QString dir = freshDir("grid");
+        const Run r = runCli({"mesh", "--geometry", QString::fromStdString(geometryPath()), "--triangle-size", "8", "-o", "m.obj"}, dir);
+        checkSuccess(r);
+        const GeometryImage gi = loadGeometryImage(geometryPath());
+        MeshStats stats;
+        const Mesh grid = buildGridMesh(gi, 8, &stats);
+        QVERIFY2(r.out.contains(QString::number(grid.triangleCount()) + " triangles"), qPrintable(r.out));
+        QVERIFY2(r.out.contains(QString::number(stats.holePixels) + " hole pixels"), qPrintable(r.out));
+        const ImportedMesh m = importMesh((dir + "/m.obj").toStdString());
+        QCOMPARE(m.mesh.triangleCount(), grid.triangleCount());
+        for (const glm::vec2& uv : m.mesh.uvs) QVERIFY(uv.x >= 0.0f && uv.x <= 1.0f && uv.y >= 0.0f && uv.y <= 1.0f);
+        // .ply and .glb too.
+        for (const char* name : {"m.ply", "m.glb"}) {
+            checkSuccess(runCli({"mesh", "--geometry", QString::fromStdString(geometryPath()), "--triangle-size", "8", "-o", name}, dir));
+            QCOMPARE(importMesh((dir + "/" + name).toStdString()).mesh.triangleCount(), grid.triangleCount());
+        }
+    }
+
+    void adaptiveWithinBound() {
+        const QString dir = freshDir("adaptive");
+        const Run r = runCli({"mesh", "--geometry", QString::fromStdString(geometryPath()), "--triangle-size", "8", "--adaptive", "0.002",
+                              "-o", "a.obj"}, dir);
+        checkSuccess(r);
+        QVERIFY2(r.out.contains("ratio"), qPrintable(r.out));
+        const GeometryImage gi = loadGeometryImage(geometryPath());
+        const Mesh grid = buildGridMesh(gi, 8);
+        const ImportedMesh a = importMesh((dir + "/a.obj").toStdString());
+        QVERIFY2(a.mesh.triangleCount() < grid.triangleCount(), qPrintable(r.out));
+        const double d = maxDistanceToReference(a.mesh, coveredReference(gi, grid));
+        QVERIFY2(d <= 0.002 + 1e-5, qPrintable(QString("distance %1").arg(d)));
+        // An imported mesh is simplified against itself.
+        checkSuccess(runCli({"mesh", "--mesh", m_model + "/model.obj", "--adaptive", "0.002", "-o", "b.glb"}, dir));
+        const ImportedMesh full = importMesh((m_model + "/model.obj").toStdString());
+        const ImportedMesh b = importMesh((dir + "/b.glb").toStdString());
+        QVERIFY(b.mesh.triangleCount() < full.mesh.triangleCount());
+        QVERIFY(maxDistanceToReference(b.mesh, full.mesh) <= 0.002 + 1e-5);
+    }
+
+    void badInputs() {
+        const QString dir = freshDir("bad");
+        Image gray(32, 32, 3, 0.5f);
+        writeImage((dir + "/eight.png").toStdString(), gray, {PixelFormat::UInt8, {}});
+        const QStringList keep{"eight.png"};
+        const QString geo = QString::fromStdString(geometryPath());
+        checkRefusal(runCli({"mesh", "--geometry", "eight.png", "-o", "m.obj"}, dir), dir, "eight.png", keep);
+        checkRefusal(runCli({"mesh", "--geometry", geo, "--triangle-size", "0", "-o", "m.obj"}, dir), dir, "--triangle-size", keep);
+        checkRefusal(runCli({"mesh", "--geometry", geo, "--triangle-size", "1000", "-o", "m.obj"}, dir), dir, "triangle size", keep);
+        checkRefusal(runCli({"mesh", "--mesh", "missing.obj", "-o", "m.obj"}, dir), dir, "missing.obj", keep);
+        checkRefusal(runCli({"mesh", "--geometry", geo, "-o", "m.stl"}, dir), dir, "m.stl", keep);
+        checkRefusal(runCli({"mesh", "--geometry", geo, "--mesh", m_model + "/model.obj", "-o", "m.obj"}, dir), dir, "--geometry|--mesh", keep);
+        checkRefusal(runCli({"mesh", "-o", "m.obj"}, dir), dir, "--geometry", keep);
+        checkRefusal(runCli({"mesh", "--geometry", geo, "-o", "nofolder/m.obj"}, dir), dir, "nofolder", keep);
+    }
+};
+
+QTEST_GUILESS_MAIN(CliMesh)
+#include "tst_cli_mesh.moc"
