@@ -1,5 +1,5 @@
 #pragma once
-// Geometry images (SPEC.md §7, docs/ALGORITHMS.md §7): a float image whose pixels are 3D
+// Geometry images (docs/ALGORITHMS.md §7): a float image whose pixels are 3D
 // positions (RGB = xyz, optional alpha), sampled into the macrostructure mesh every k pixels.
 #include "core/geometry/Mesh.hpp"
 #include "core/image/Image.hpp"

@@ -1,4 +1,4 @@
-// Geometry images and tangent frames (SPEC.md §7, ALGORITHMS.md §7): the grid rule, holes,
+// Geometry images and tangent frames (docs/ALGORITHMS.md §7): the grid rule, holes,
 // winding, tangent frames against analytic surfaces, mirrored uv, and the errors for bad inputs.
 // Every input is generated at run time (float EXR through writeImage) into a temporary folder.
 #include "core/geometry/GeometryImage.hpp"

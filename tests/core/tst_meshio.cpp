@@ -6,6 +6,7 @@
 #include "core/geometry/MeshExport.hpp"
 #include "core/geometry/MeshImport.hpp"
 #include "core/geometry/Simplify.hpp"
+#include "ErrorMessages.hpp"
 
 #include <QtTest>
 
@@ -27,16 +28,9 @@ using namespace relievo;
 
 namespace {
 
-std::string errorFrom(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return {};
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+// The message a call throws, empty when it throws none (tests/ErrorMessages.hpp).
+std::string errorFrom(const std::function<void()>& f) { return testing::errorFrom(f).value_or(std::string()); }
+using testing::contains;
 
 void writeBytes(const std::string& path, const QByteArray& bytes) {
     QFile f(QString::fromStdString(path));

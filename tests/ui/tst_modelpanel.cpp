@@ -14,6 +14,7 @@
 #include "ui/JobsPanel.hpp"
 #include "ui/ModelPanel.hpp"
 #include "ui/Scheduler.hpp"
+#include "WavyDepth.hpp"
 
 #include <QApplication>
 #include <QCheckBox>
@@ -32,12 +33,7 @@ using namespace relievo::ui;
 
 namespace {
 
-Image wavyDepth(int w, int h, double fx, double fy) {
-    Image d(w, h, 1);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) d.at(x, y) = float(0.5 + 0.45 * std::sin(x * fx) * std::cos(y * fy));
-    return d;
-}
+using test::wavyDepth;
 
 }  // namespace
 

@@ -17,6 +17,7 @@
 #include "ui/Scheduler.hpp"
 #include "ui/Viewport.hpp"
 #include "ImageDifference.hpp"
+#include "WavyDepth.hpp"
 
 #include <QApplication>
 #include <QElapsedTimer>
@@ -268,10 +269,7 @@ private slots:
     // on the view, and the overlay says that interval mapping is shown instead.
     void cancelledConeMapStaysCancelledThroughZooms() {
         // A 512² model: its cone map takes long enough to be cancelled while it runs.
-        Image wavy(512, 512, 1);
-        for (int y = 0; y < 512; ++y)
-            for (int x = 0; x < 512; ++x) wavy.at(x, y) = float(0.5 + 0.45 * std::sin(x * 0.07) * std::cos(y * 0.05));
-        writeImage(tmp.filePath("cones.png").toStdString(), wavy, {PixelFormat::UInt16, {}});
+        writeImage(tmp.filePath("cones.png").toStdString(), test::wavyDepth(512, 512, 0.07, 0.05), {PixelFormat::UInt16, {}});
         Project p = doc->project();
         p.model.depthPath = tmp.filePath("cones.png").toStdString();
         p.model.colorPath.clear();

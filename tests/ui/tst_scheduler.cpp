@@ -14,6 +14,7 @@
 #include "ui/JobManager.hpp"
 #include "ui/Scheduler.hpp"
 #include "ui/StatusText.hpp"
+#include "WavyDepth.hpp"
 
 #include <QElapsedTimer>
 #include <QFile>
@@ -39,12 +40,8 @@ using namespace relievo::ui;
 
 namespace {
 
-Image wavyDepth(int n, double fx, double fy) {
-    Image d(n, n, 1);
-    for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x) d.at(x, y) = float(0.5 + 0.45 * std::sin(x * fx) * std::cos(y * fy));
-    return d;
-}
+// A square wavy depth map (tests/ui/WavyDepth.hpp).
+Image wavyDepth(int n, double fx, double fy) { return test::wavyDepth(n, n, fx, fy); }
 
 QString jobList(std::vector<JobKind> jobs) {
     std::sort(jobs.begin(), jobs.end());
