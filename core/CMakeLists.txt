@@ -18,3 +18,4 @@ target_link_libraries(relievo_core PRIVATE assimp::assimp meshoptimizer::meshopt
 # Geometry images: the grid mesh, tangent frames, the plane as a mesh (issue 11).
 target_sources(relievo_core PRIVATE geometry/GeometryImage.cpp geometry/Tangents.cpp)
 target_sources(relievo_core PRIVATE geometry/DemoModel.cpp)
+target_sources(relievo_core PRIVATE geometry/DisplacedSurface.cpp)

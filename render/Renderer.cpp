@@ -1,10 +1,12 @@
 #include "render/Renderer.hpp"
 
 #include "core/Error.hpp"
+#include "core/geometry/Tangents.hpp"
 #include "core/lighting/LightSet.hpp"
 #include "render/Camera.hpp"
 #include "render/GlObjects.hpp"
 #include "render/GpuTimer.hpp"
+#include "render/MeshBuffers.hpp"
 #include "render/ShaderInterface.hpp"
 #include "render/ShaderLibrary.hpp"
 
@@ -91,6 +93,11 @@ struct Renderer::Impl {
     bool ready = false;
 
     GlVertexArray vao;
+    // The macrostructure: the model's mesh, or the plane of the depth map's aspect.
+    MeshBuffers mesh;
+    std::shared_ptr<const Mesh> modelMesh;  // null: the plane
+    GlTexture maskTex;                      // a geometry image's hole mask
+    double planeAspect = -1.0;              // the aspect of the plane in `mesh` (< 0: not the plane)
     GlTexture depthTex, normalTex, colorTex;
     GlTexture coneTex[2];  // relaxed, conservative
     GlSampler samplerClamp, samplerRepeat, samplerNearest, samplerNearestRepeat, samplerEnvironment;
@@ -132,6 +139,8 @@ struct Renderer::Impl {
         RenderSettings settings;  // of the picture (method etc.)
         GlFramebuffer workFbo, previewFbo;
         GlTexture work, shown, preview;  // work: the sum so far; shown: its copy after the last whole batch
+        GlRenderbuffer workDepth, previewDepth;  // meshes: the nearest surface of each pixel
+        bool depthReady = false;                 // the work target's depth is this picture's
         int w = 0, h = 0, pw = 0, ph = 0;
         Showing showing = Showing::Nothing;
         double previewScale = 1.0;
@@ -194,7 +203,7 @@ struct Renderer::Impl {
         auto it = programs.find(m);
         if (it != programs.end()) return it->second.get();
         const std::string header = programHeader(m);
-        const std::string vs = header + shaderSource("plane.vert");
+        const std::string vs = header + shaderSource("mesh.vert");
         const std::string fs = header + progressiveDefines() + shaderSource("relief_search.glsl") + shaderSource("relief.frag");
         return programs.emplace(m, link(vs, fs, std::string(methodName(m)))).first->second.get();
     }
@@ -267,7 +276,10 @@ struct Renderer::Impl {
         ++contentGeneration;
         programs.clear();
         tonemapProgram.reset();
-        for (GlTexture* t : {&depthTex, &normalTex, &colorTex, &coneTex[0], &coneTex[1], &envTex}) t->reset();
+        for (GlTexture* t : {&depthTex, &normalTex, &colorTex, &coneTex[0], &coneTex[1], &envTex, &maskTex}) t->reset();
+        mesh.release();
+        modelMesh.reset();
+        planeAspect = -1.0;
         lightBuffer.reset();
         lightsDirty = true;
         for (GlBuffer& b : frameBlocks) b.reset();
@@ -370,6 +382,7 @@ struct Renderer::Impl {
         b.envBackground = s.environmentBackground && envTex;
         b.grazingLinearSteps = s.adaptiveSteps ? std::max(1, s.grazingLinearSteps) : 0;
         b.filtering = s.filtering;
+        b.hasMask = bool(maskTex);
         return b;
     }
 
@@ -394,14 +407,17 @@ struct Renderer::Impl {
     // and fetch counts of every pixel (no discards).
     // Sums lights [first, end) of `lightsSsbo` (default: every light of the set's buffer), into
     // `framebuffer` (default: the frame's HDR target).
-    void reliefPass(Method method, bool tiling, bool hits, int first = 0, int end = std::numeric_limits<int>::max(),
+    // `pass`: what relief.frag writes (PASS_COLOR 0, PASS_HITS 1, PASS_DEPTH 2).
+    enum Pass : int { ColorPass = 0, HitsPass = 1, DepthPass = 2 };
+    void reliefPass(Method method, bool tiling, Pass pass, int first = 0, int end = std::numeric_limits<int>::max(),
                     GLuint lightsSsbo = 0, GLuint framebuffer = 0) {
         if (!framebuffer) framebuffer = fbo.get();
+        const bool hits = pass == HitsPass;
         const GLuint prog = program(method);
         const GLenum colorOnly[] = {GL_COLOR_ATTACHMENT0, GL_NONE, GL_NONE, GL_NONE};
         const GLenum hitsOnly[] = {GL_NONE, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
         gl().UseProgram(prog);
-        gl().ProgramUniform1i(prog, hitsPassLocation, hits);
+        gl().ProgramUniform1i(prog, hitsPassLocation, pass);
         gl().ProgramUniform1i(prog, lightFirstLocation, first);
         gl().ProgramUniform1i(prog, lightEndLocation, end);
         const GLuint cone = coneFor(method);
@@ -413,11 +429,14 @@ struct Renderer::Impl {
         for (GLuint unit : {DepthUnit, NormalUnit, ColorUnit}) gl().BindSampler(unit, sampler);
         // Cone ratios are read from the nearest texel: each holds over its texel's square (ConeMap.hpp).
         gl().BindSampler(ConeUnit, tiling ? samplerNearestRepeat.get() : samplerNearest.get());
+        gl().BindTextureUnit(MaskUnit, maskTex ? maskTex.get() : depthTex.get());
+        gl().BindSampler(MaskUnit, samplerNearest.get());
         if (!lightsSsbo) lightsSsbo = lightBuffer.get();
         if (lightsSsbo) gl().BindBufferBase(GL_SHADER_STORAGE_BUFFER, lightsBinding, lightsSsbo);
-        gl().NamedFramebufferDrawBuffers(framebuffer, 4, hits ? hitsOnly : colorOnly);
-        gl().DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-        if (hits) gl().NamedFramebufferDrawBuffers(framebuffer, 4, colorOnly);
+        const GLenum none[] = {GL_NONE, GL_NONE, GL_NONE, GL_NONE};
+        gl().NamedFramebufferDrawBuffers(framebuffer, 4, hits ? hitsOnly : pass == DepthPass ? none : colorOnly);
+        mesh.draw(gl());
+        if (pass != ColorPass) gl().NamedFramebufferDrawBuffers(framebuffer, 4, colorOnly);
     }
 
     GLuint coneFor(Method m) const {
@@ -425,9 +444,34 @@ struct Renderer::Impl {
         return methodNeedsRelaxedCones(m) && coneTex[0] ? coneTex[0].get() : coneTex[1].get();
     }
 
+    // Whether triangles can cover one another: a model's mesh (the plane is one layer).
+    bool layered() const { return planeAspect < 0.0; }
+
+    // Depth testing for a model's mesh: the nearest fragment a pass keeps wins; `func` LEQUAL
+    // with writes off for the added passes of a progressive picture over its depth pre-pass.
+    void depthState(bool on, GLenum func = GL_LESS, bool write = true) {
+        if (!on) {
+            gl().Disable(GL_DEPTH_TEST);
+            gl().DepthMask(GL_TRUE);
+            gl().DepthFunc(GL_LESS);
+            return;
+        }
+        gl().Enable(GL_DEPTH_TEST);
+        gl().DepthFunc(func);
+        gl().DepthMask(write ? GL_TRUE : GL_FALSE);
+    }
+
+    void clearDepth(GLuint framebuffer) {
+        const GLfloat one = 1.0f;
+        gl().DepthMask(GL_TRUE);
+        gl().ClearNamedFramebufferfv(framebuffer, GL_DEPTH, 0, &one);
+    }
+
     void clearHdrTarget(int width, int height) {
         gl().BindFramebuffer(GL_FRAMEBUFFER, fbo.get());
         gl().Viewport(0, 0, width, height);
+        gl().Disable(GL_SCISSOR_TEST);
+        clearDepth(fbo.get());
         gl().Disable(GL_DEPTH_TEST);
         gl().Disable(GL_BLEND);
         gl().Disable(GL_CULL_FACE);
@@ -497,7 +541,7 @@ struct Renderer::Impl {
                 l.data[c] = float(w[c]);
                 l.data[4 + c] = float(light.power[c]);
             }
-            if (l.data[2] <= horizonEpsilon) {
+            if (!layered() && l.data[2] <= horizonEpsilon) {  // a mesh's tangent planes face every way
                 ++skipped;
                 continue;
             }
@@ -525,9 +569,12 @@ struct Renderer::Impl {
         return tex;
     }
 
-    GlFramebuffer makeFramebufferFor(const GlTexture& tex) {
+    GlFramebuffer makeFramebufferFor(const GlTexture& tex, GlRenderbuffer& depth, int w, int h) {
         GlFramebuffer f = createFramebuffer(*context);
         gl().NamedFramebufferTexture(f.get(), GL_COLOR_ATTACHMENT0, tex.get(), 0);
+        depth = createRenderbuffer(*context);
+        gl().NamedRenderbufferStorage(depth.get(), GL_DEPTH_COMPONENT24, w, h);
+        gl().NamedFramebufferRenderbuffer(f.get(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.get());
         const GLenum colorOnly[] = {GL_COLOR_ATTACHMENT0, GL_NONE, GL_NONE, GL_NONE};
         gl().NamedFramebufferDrawBuffers(f.get(), 4, colorOnly);
         if (gl().CheckNamedFramebufferStatus(f.get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
@@ -574,11 +621,12 @@ struct Renderer::Impl {
             v.workFbo.reset();
             v.work = makeFloatTarget(w, h);
             v.shown = makeFloatTarget(w, h);
-            v.workFbo = makeFramebufferFor(v.work);
+            v.workFbo = makeFramebufferFor(v.work, v.workDepth, w, h);
             v.w = w;
             v.h = h;
         }
         clearColor(v.workFbo.get());
+        v.depthReady = false;
     }
 
     // The GL time the rest of the picture is expected to take.
@@ -653,8 +701,17 @@ struct Renderer::Impl {
         const Clock::time_point start = Clock::now();
         gl().BindFramebuffer(GL_FRAMEBUFFER, v.workFbo.get());
         gl().Viewport(0, 0, v.w, v.h);
-        gl().Disable(GL_DEPTH_TEST);
         gl().Disable(GL_CULL_FACE);
+        if (layered() && !v.depthReady) {
+            // The nearest kept surface of every pixel first, so that each added pass lights one.
+            gl().Disable(GL_SCISSOR_TEST);
+            gl().Disable(GL_BLEND);
+            clearDepth(v.workFbo.get());
+            depthState(true, GL_LESS, true);
+            reliefPass(v.settings.method, v.settings.tiling, DepthPass, 0, 0, 0, v.workFbo.get());
+            v.depthReady = true;
+        }
+        depthState(layered(), GL_LEQUAL, false);
         gl().Enable(GL_SCISSOR_TEST);
         gl().Scissor(t.x, t.y, t.width, t.height);
         gl().Disable(GL_BLEND);
@@ -668,10 +725,13 @@ struct Renderer::Impl {
                 g.BlendFunc(GL_ONE, GL_ZERO);
                 g.BlendEquation(GL_FUNC_ADD);
                 g.Disable(GL_SCISSOR_TEST);
+                g.Disable(GL_DEPTH_TEST);
+                g.DepthMask(GL_TRUE);
+                g.DepthFunc(GL_LESS);
             }
         } restore{gl()};
-        reliefPass(v.settings.method, v.settings.tiling, false, v.batchFirst, v.batchEnd, v.lightSet ? orderedLightBuffer.get() : 0,
-                   v.workFbo.get());
+        reliefPass(v.settings.method, v.settings.tiling, ColorPass, v.batchFirst, v.batchEnd,
+                   v.lightSet ? orderedLightBuffer.get() : 0, v.workFbo.get());
         gl().Finish();
         calibrate(msSince(start), double(t.width) * t.height, passUnits(v, v.batchEnd - v.batchFirst));
         if (++v.nextTile < v.tilesX * v.tilesY) return;
@@ -701,19 +761,21 @@ struct Renderer::Impl {
         if (!v.previewFbo || v.pw != pw || v.ph != ph) {
             v.previewFbo.reset();
             v.preview = makeFloatTarget(pw, ph);
-            v.previewFbo = makeFramebufferFor(v.preview);
+            v.previewFbo = makeFramebufferFor(v.preview, v.previewDepth, pw, ph);
             v.pw = pw;
             v.ph = ph;
         }
         const Clock::time_point start = Clock::now();  // the pass, not the target's allocation
         uploadFrameParameters(frameParameters(s, rect, sceneW ? double(sceneH) / sceneW : 1.0));
         clearColor(v.previewFbo.get());
+        clearDepth(v.previewFbo.get());
         gl().BindFramebuffer(GL_FRAMEBUFFER, v.previewFbo.get());
         gl().Viewport(0, 0, pw, ph);
-        gl().Disable(GL_DEPTH_TEST);
+        depthState(layered());
         gl().Disable(GL_CULL_FACE);
         gl().Disable(GL_BLEND);
-        reliefPass(s.method, s.tiling, false, 0, std::numeric_limits<int>::max(), 0, v.previewFbo.get());
+        reliefPass(s.method, s.tiling, ColorPass, 0, std::numeric_limits<int>::max(), 0, v.previewFbo.get());
+        depthState(false);
         gl().Finish();
         calibrate(msSince(start), double(pw) * ph, units);
         v.showing = Showing::Preview;
@@ -792,7 +854,32 @@ void Renderer::setScene(const SceneTextures& scene) {
     if (!scene.cone.empty()) setConeMap(scene.cone, scene.coneKind);
     d->sceneW = scene.depth.width;
     d->sceneH = scene.depth.height;
+    if (!d->modelMesh && d->planeAspect != sceneAspect()) {
+        d->mesh.upload(*d->context, d->vao, planeMesh(sceneAspect()));
+        d->planeAspect = sceneAspect();
+        ++d->contentGeneration;
+    }
 }
+
+void Renderer::setMesh(std::shared_ptr<const Mesh> mesh, const Image& holeMask) {
+    if (!d->ready) throw Error("renderer used before initialize()");
+    if (!holeMask.empty() && holeMask.channels != 1) throw Error("renderer: the hole mask needs 1 channel");
+    if (mesh && mesh->empty()) throw Error("renderer: the mesh has no triangles");
+    d->modelMesh = std::move(mesh);
+    if (d->modelMesh) {
+        d->mesh.upload(*d->context, d->vao, *d->modelMesh);
+        d->planeAspect = -1.0;
+    } else {
+        d->mesh.upload(*d->context, d->vao, planeMesh(sceneAspect()));
+        d->planeAspect = sceneAspect();
+    }
+    if (d->modelMesh && !holeMask.empty()) d->maskTex = d->uploadTexture(holeMask, GL_R8);
+    else d->maskTex.reset();
+    ++d->contentGeneration;
+}
+
+bool Renderer::hasMesh() const { return bool(d->modelMesh); }
+std::size_t Renderer::meshTriangles() const { return d->mesh.triangles(); }
 
 void Renderer::setLightSet(const LightSet& lights) {
     d->lights = lights;
@@ -868,8 +955,13 @@ FrameStats Renderer::render(const RenderSettings& s, unsigned target, const Rect
     d->uploadFrameParameters(params);
     d->clearHdrTarget(width, height);
     gl.BindVertexArray(d->vao.get());
-    d->reliefPass(s.method, s.tiling, false);
-    if (withHits) d->reliefPass(s.method, s.tiling, true);
+    d->depthState(d->layered());
+    d->reliefPass(s.method, s.tiling, Impl::ColorPass);
+    if (withHits) {
+        d->clearDepth(d->fbo.get());  // the hits pass keeps the nearest fragment, silhouettes included
+        d->reliefPass(s.method, s.tiling, Impl::HitsPass);
+    }
+    d->depthState(false);
     d->displayPass(target, rect, renderScale < 1.0, params.envBackground != 0, d->hdrTex.get(), 1.0f);
     if (timed) d->timer.end(gl);
     d->lastDisplay = rect;
@@ -981,6 +1073,13 @@ Image Renderer::readRadiance() const { return d->readTexture(d->hdrTex, 4); }
 Image Renderer::readRays() const { return d->readTexture(d->rayTex, 4); }
 Image Renderer::readHits() const { return d->readTexture(d->hitTex, 4); }
 Image Renderer::readFetches() const { return d->readTexture(d->statsTex, 1); }
+Image Renderer::readMeshHits() const {
+    const Image stats = d->readTexture(d->statsTex, 4);
+    Image out(stats.width, stats.height, 3);
+    for (std::size_t i = 0, n = std::size_t(stats.width) * stats.height; i < n; ++i)
+        for (int c = 0; c < 3; ++c) out.pixels[i * 3 + c] = stats.pixels[i * 4 + 1 + c];
+    return out;
+}
 
 Image Renderer::readDisplay(unsigned framebuffer) const {
     const Rect r = d->lastDisplay;

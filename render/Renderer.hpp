@@ -3,6 +3,7 @@
 // is current (Qt's or OSMesa's) through the loader it is given, and draws into the framebuffer
 // it is told to; it never assumes framebuffer 0.
 #include "core/cones/ConeMap.hpp"
+#include "core/geometry/Mesh.hpp"
 #include "core/image/Image.hpp"
 #include "core/lighting/MedianCut.hpp"
 #include "render/RenderSettings.hpp"
@@ -65,6 +66,14 @@ public:
 
     void setScene(const SceneTextures& scene);
     bool hasScene() const;
+    // The macrostructure (docs/ALGORITHMS.md §7): a mesh with its tangent frames and uv-to-world
+    // scale, and for a geometry image its hole mask (1 channel at the maps' size, row 0 at the
+    // top; below 0.5 = no surface: a relief hit there is a silhouette). Null (the default): the
+    // plane of the depth map's aspect, drawn as a two-triangle mesh by the same program. The
+    // mesh is kept (shared) until replaced. Restarts progressive pictures.
+    void setMesh(std::shared_ptr<const Mesh> mesh, const Image& holeMask = {});
+    bool hasMesh() const;  // a model's mesh rather than the plane
+    std::size_t meshTriangles() const;
     // Sets one kind's cone map (e.g. when a background job finishes); empty removes it. A cone
     // method uses the map of its kind, or the other one when only that exists (a conservative
     // map is safe for every cone method, merely slower).
@@ -144,6 +153,10 @@ public:
     Image readRays() const;                           // entry.u, entry.v, step.u, step.v
     Image readHits() const;                           // hit.u, hit.v, hit.t, valid
     Image readFetches() const;                        // depth fetches of each pixel's view ray
+    // Of the hits pass: the triangle (index + 1; 0 where nothing was drawn) and the
+    // barycentrics b1, b2 of each pixel's entry point (b0 = 1 − b1 − b2). Exact up to float
+    // rounding, the triangle index below 2^24.
+    Image readMeshHits() const;
 
     // Compiles every method's program now (otherwise they compile on first use).
     void compileAll();

@@ -27,7 +27,10 @@ std::string sharedDefines() {
                                                             {DisplayMode::Albedo, "ALBEDO"},
                                                             {DisplayMode::Normals, "NORMALS"},
                                                             {DisplayMode::Depth, "DEPTH"},
-                                                            {DisplayMode::HitSteps, "HIT_STEPS"}};
+                                                            {DisplayMode::HitSteps, "HIT_STEPS"},
+                                                            {DisplayMode::Wireframe, "WIREFRAME"},
+                                                            {DisplayMode::TangentFrame, "TANGENT_FRAME"},
+                                                            {DisplayMode::HoleMask, "HOLE_MASK"}};
     for (const auto& [mode, name] : displays) s += define("DISPLAY_" + std::string(name), long(mode));
     const std::pair<LightingMode, const char*> lightings[] = {
         {LightingMode::PointLight, "POINT"}, {LightingMode::LightSet, "LIGHT_SET"}, {LightingMode::SH9, "SH9"}};
@@ -38,7 +41,9 @@ std::string sharedDefines() {
     s += define("DEPTH_UNIT", DepthUnit) + define("NORMAL_UNIT", NormalUnit) + define("COLOR_UNIT", ColorUnit) +
          define("CONE_UNIT", ConeUnit) + define("HDR_UNIT", HdrUnit) + define("ENVIRONMENT_UNIT", EnvironmentUnit) +
          define("FRAME_BLOCK_BINDING", frameBlockBinding) + define("LIGHTS_BINDING", lightsBinding) +
-         define("HITS_PASS_LOCATION", hitsPassLocation);
+         define("HITS_PASS_LOCATION", hitsPassLocation) +
+         define("MASK_UNIT", MaskUnit) + define("MESH_POSITIONS_BINDING", meshPositionsBinding) +
+         define("MESH_INDICES_BINDING", meshIndicesBinding);
     return s;
 }
 
@@ -72,7 +77,7 @@ const BlockMember frameBlockMembers[] = {
     RELIEVO_MEMBER("u_lighting", lighting),         RELIEVO_MEMBER("u_toneMap", toneMap),
     RELIEVO_MEMBER("u_tiling", tiling),             RELIEVO_MEMBER("u_shadows", shadows),
     RELIEVO_MEMBER("u_hasColor", hasColor),         RELIEVO_MEMBER("u_envBackground", envBackground),
-    RELIEVO_MEMBER("u_grazingLinearSteps", grazingLinearSteps), RELIEVO_MEMBER("u_filtering", filtering),
+    RELIEVO_MEMBER("u_grazingLinearSteps", grazingLinearSteps), RELIEVO_MEMBER("u_filtering", filtering), RELIEVO_MEMBER("u_hasMask", hasMask),
 };
 #undef RELIEVO_MEMBER
 

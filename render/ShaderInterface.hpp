@@ -10,10 +10,13 @@
 
 namespace relievo::render {
 
-enum TextureUnit : GLuint { DepthUnit = 0, NormalUnit = 1, ColorUnit = 2, ConeUnit = 3 };
+enum TextureUnit : GLuint { DepthUnit = 0, NormalUnit = 1, ColorUnit = 2, ConeUnit = 3, MaskUnit = 4 };
 enum DisplayUnit : GLuint { HdrUnit = 0, EnvironmentUnit = 1 };
 inline constexpr GLuint frameBlockBinding = 0;  // uniform buffer
 inline constexpr GLuint lightsBinding = 0;      // shader storage buffer
+// The macro mesh's positions (float xyz) and indices, read by the hits pass and the wireframe to
+// find the barycentrics of a fragment (MeshBuffers.hpp).
+inline constexpr GLuint meshPositionsBinding = 1, meshIndicesBinding = 2;
 inline constexpr GLint hitsPassLocation = 0;
 
 // "#version", the defines (METHOD_*, METHOD, DISPLAY_*, LIGHTING_*, TONE_MAP_*, the bindings
@@ -40,7 +43,7 @@ struct FrameBlock {
     std::int32_t linearSteps, binarySteps, secantSteps, iterations;
     std::int32_t coneSteps, lightCount, display, lighting;
     std::int32_t toneMap, tiling, shadows, hasColor;
-    std::int32_t envBackground, grazingLinearSteps, filtering, pad;
+    std::int32_t envBackground, grazingLinearSteps, filtering, hasMask;
 };
 static_assert(sizeof(FrameBlock) == 480);
 

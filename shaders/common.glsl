@@ -45,6 +45,7 @@ layout(std140, binding = FRAME_BLOCK_BINDING) uniform FrameParameters {
     bool u_envBackground;  // draw the probe where no relief is
     int u_grazingLinearSteps;  // > 0: adaptive linear steps, this many at grazing incidence; 0: fixed
     bool u_filtering;          // depth search at the footprint's level of detail (ALGORITHMS.md §3.10)
+    bool u_hasMask;            // a geometry image's hole mask is bound (MASK_UNIT)
 };
 
 vec3 srgbEncode(vec3 c) {

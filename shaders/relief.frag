@@ -1,17 +1,25 @@
-// Per-pixel displacement on the plane, in tangent space (T = +u, B = +v, N = +z; on the plane
-// tangent space is world space). The method is chosen at compile time (METHOD).
+// Per-pixel displacement on the macrostructure, in each fragment's tangent space (T = +u,
+// B = +v, N = out of the surface, from the mesh's interpolated frame; ALGORITHMS.md §7). On the
+// plane tangent space is world space. The method is chosen at compile time (METHOD).
 in vec2 v_uv;
 in vec3 v_world;
+in vec3 v_normal;
+in vec4 v_tangent;
+in float v_uvToWorld;
 
 layout(location = 0) out vec4 o_color;  // linear radiance, alpha = coverage
 layout(location = 1) out vec4 o_ray;    // entry.uv, step.uv
 layout(location = 2) out vec4 o_hit;    // hit.uv, hit t, valid
-layout(location = 3) out vec4 o_stats;  // depth fetches of the view ray
+layout(location = 3) out vec4 o_stats;  // depth fetches of the view ray, triangle + 1, barycentrics 1 and 2
 
 layout(binding = NORMAL_UNIT) uniform sampler2D u_normals;
 layout(binding = COLOR_UNIT) uniform sampler2D u_color;
-// The hits pass differs from the colour pass of the same frame by this alone.
-layout(location = HITS_PASS_LOCATION) uniform bool u_hitsPass;
+layout(binding = MASK_UNIT) uniform sampler2D u_mask;  // geometry images: 1 = surface, 0 = hole (u_hasMask)
+// What this pass writes: the colour, the rays and hits of every pixel (no discards), or only
+// the depth of the fragments the colour pass keeps (a progressive picture of a mesh draws that
+// first, so that its added passes see one surface per pixel).
+const int PASS_COLOR = 0, PASS_HITS = 1, PASS_DEPTH = 2;
+layout(location = HITS_PASS_LOCATION) uniform int u_pass;
 // The range of the light set this pass sums, [u_lightFirst, u_lightEnd) (clamped to
 // u_lightCount): the one-pass render draws them all, a progressive chunk a batch of them and
 // adds it to the work texture (Renderer.cpp, "Progressive frames" in ARCHITECTURE.md).
@@ -26,6 +34,46 @@ struct EnvironmentLight {
 layout(std430, binding = LIGHTS_BINDING) readonly buffer EnvironmentLights {
     EnvironmentLight u_lights[];  // u_lightCount of them
 };
+
+// The macro mesh, for the barycentrics of a fragment in its triangle (gl_PrimitiveID).
+layout(std430, binding = MESH_POSITIONS_BINDING) readonly buffer MeshPositions {
+    float u_meshPositions[];
+};
+layout(std430, binding = MESH_INDICES_BINDING) readonly buffer MeshIndices {
+    uint u_meshIndices[];
+};
+
+vec3 meshVertex(uint i) { return vec3(u_meshPositions[3u * i], u_meshPositions[3u * i + 1u], u_meshPositions[3u * i + 2u]); }
+
+// Barycentrics of the point p (on the triangle) in this fragment's triangle.
+vec3 barycentricsOf(vec3 p) {
+    uint tri = uint(gl_PrimitiveID);
+    vec3 a = meshVertex(u_meshIndices[3u * tri]);
+    vec3 e1 = meshVertex(u_meshIndices[3u * tri + 1u]) - a, e2 = meshVertex(u_meshIndices[3u * tri + 2u]) - a, q = p - a;
+    float d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), q1 = dot(q, e1), q2 = dot(q, e2);
+    float den = d11 * d22 - d12 * d12;
+    if (abs(den) < 1e-30) return vec3(1.0, 0.0, 0.0);
+    float b1 = (d22 * q1 - d12 * q2) / den, b2 = (d11 * q2 - d12 * q1) / den;
+    return vec3(1.0 - b1 - b2, b1, b2);
+}
+
+// The fragment's tangent frame: the interpolated normal, the tangent made orthogonal to it, the
+// bitangent from the handedness (Mesh.hpp). World directions in it and back.
+vec3 g_T = vec3(1.0, 0.0, 0.0), g_B = vec3(0.0, 1.0, 0.0), g_N = vec3(0.0, 0.0, 1.0);
+
+void setTangentFrame() {
+    g_N = normalize(v_normal);
+    vec3 t = v_tangent.xyz - g_N * dot(g_N, v_tangent.xyz);
+    if (dot(t, t) < 1e-12) t = abs(g_N.x) < 0.9 ? cross(g_N, vec3(1.0, 0.0, 0.0)) : cross(g_N, vec3(0.0, 1.0, 0.0));
+    g_T = normalize(t);
+    g_B = (v_tangent.w < 0.0 ? -1.0 : 1.0) * cross(g_N, g_T);
+}
+
+vec3 toTangent(vec3 w) { return vec3(dot(w, g_T), dot(w, g_B), dot(w, g_N)); }
+vec3 toWorld(vec3 t) { return t.x * g_T + t.y * g_B + t.z * g_N; }
+
+// Whether the surface exists at uv (a geometry image's holes do not).
+bool surfaceAt(vec2 uv) { return !u_hasMask || textureLod(u_mask, uv, 0.0).r >= 0.5; }
 
 vec3 shIrradiance(vec3 nWorld) {
     vec3 n = u_worldToProbe * nWorld;
@@ -71,10 +119,21 @@ float visibilityToward(vec2 uv, float t, vec3 L) {
 
 void main() {
     setFootprint(v_uv);  // first, in uniform control flow (ALGORITHMS.md §3.10)
-    vec3 V = normalize(v_world - u_eye);  // from the eye into the surface
-    if (V.z >= -GRAZING_EPSILON) discard;  // seen from below the plane
+    // The wireframe's edge distance needs derivatives, also in uniform control flow.
+    float wire = 0.0;
+    if (u_display == DISPLAY_WIREFRAME && u_pass == PASS_COLOR) {
+        vec3 b = barycentricsOf(v_world);
+        vec3 a = smoothstep(vec3(0.0), 1.5 * fwidth(b), b);
+        wire = 1.0 - min(a.x, min(a.y, a.z));
+    }
+    setTangentFrame();
+    vec3 Vw = normalize(v_world - u_eye);  // from the eye into the surface, world
+    vec3 V = toTangent(Vw);
+    if (V.z >= -GRAZING_EPSILON) discard;  // seen from below the macro-surface
     vec2 entry = v_uv;
     float cosV = -V.z;
+    // The uv advance per unit depth. World units per u unit (v_uvToWorld) cancel: the relief is
+    // s·σ deep and σ wide per u unit (ALGORITHMS.md §7), so this is the plane's formula.
     vec2 stepUV = vec2(V.x, V.y / u_aspect) * (u_depthScale / cosV);
 
     float t = 0.0;
@@ -101,16 +160,19 @@ void main() {
     t = searchRay(entry, stepUV);
 #endif
     vec2 uv = entry + t * stepUV;
-    bool inside = u_tiling || (all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0))));
+    // Silhouettes: the relief leaves the maps (non-tiling) or lands on a geometry image's hole.
+    bool inside = (u_tiling || (all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0))))) && surfaceAt(uv);
 
-    if (u_hitsPass) {
+    if (u_pass == PASS_HITS) {
+        vec3 b = barycentricsOf(v_world);
         o_color = vec4(0.0);
         o_ray = vec4(entry, stepUV);
         o_hit = vec4(uv, t, inside ? 1.0 : 0.0);
-        o_stats = vec4(float(g_fetches), 0.0, 0.0, 1.0);
+        o_stats = vec4(float(g_fetches), float(gl_PrimitiveID + 1), b.y, b.z);
         return;
     }
-    if (!inside) discard;  // silhouette: the relief's outline shows on the plane's edges
+    if (!inside) discard;  // silhouette: the relief's outline shows on the mesh's borders
+    if (u_pass == PASS_DEPTH) return;
 
     int viewFetches = g_fetches;
     vec3 albedo = albedoAt(uv);
@@ -119,15 +181,21 @@ void main() {
 #else
     vec3 n = normalAt(uv);
 #endif
-    vec3 P = vec3(uv.x - 0.5, (uv.y - 0.5) * u_aspect, -u_depthScale * t);
-    vec3 L = u_light.w > 0.5 ? normalize(u_light.xyz - P) : normalize(u_light.xyz);
+    // The hit in the world: s·σ·t below the entry point along the view ray's depth.
+    vec3 P = v_world + Vw * (t * u_depthScale * v_uvToWorld / cosV);
+    vec3 L = toTangent(u_light.w > 0.5 ? normalize(u_light.xyz - P) : normalize(u_light.xyz));
 
     if (u_display != DISPLAY_SHADED) {
         vec3 shown;
         if (u_display == DISPLAY_ALBEDO) shown = albedo;
-        else if (u_display == DISPLAY_NORMALS) shown = n * 0.5 + 0.5;
+        else if (u_display == DISPLAY_NORMALS) shown = n * 0.5 + 0.5;  // tangent space (the mesostructure's)
         else if (u_display == DISPLAY_DEPTH) shown = vec3(1.0 - t);
-        else {
+        else if (u_display == DISPLAY_WIREFRAME) shown = mix(albedo, vec3(1.0, 0.55, 0.1), wire);
+        else if (u_display == DISPLAY_TANGENT_FRAME) shown = g_T * 0.5 + 0.5;  // world space
+        else if (u_display == DISPLAY_HOLE_MASK) {
+            bool seen = !u_hasColor || footprintTexture(u_color, uv).a >= 0.5;
+            shown = seen ? vec3(1.0) : vec3(1.0, 1.0, 0.0);
+        } else {
             // Heat map of the view ray's depth fetches: blue (few) to red (32 or more).
             float h = clamp(float(viewFetches) / 32.0, 0.0, 1.0);
             shown = clamp(vec3(1.5 - abs(4.0 * h - 3.0), 1.5 - abs(4.0 * h - 2.0), 1.5 - abs(4.0 * h - 1.0)), 0.0, 1.0);
@@ -145,7 +213,7 @@ void main() {
         vec3 sum = vec3(0.0);
         int end = min(u_lightEnd, u_lightCount);
         for (int i = max(u_lightFirst, 0); i < end; ++i) {
-            vec3 Li = u_lights[i].direction.xyz;
+            vec3 Li = toTangent(u_lights[i].direction.xyz);
             if (Li.z <= HORIZON_EPSILON) continue;  // below the macro-surface's horizon
             float ndl = dot(n, Li);
             if (ndl <= 0.0) continue;
@@ -157,14 +225,14 @@ void main() {
         return;
     }
     if (u_lighting == LIGHTING_SH9) {
-        o_color = vec4(albedo / PI * shIrradiance(n), 1.0);  // unshadowed
+        o_color = vec4(albedo / PI * shIrradiance(toWorld(n)), 1.0);  // unshadowed
         o_ray = vec4(entry, stepUV);
         o_hit = vec4(uv, t, 1.0);
         return;
     }
 
     float visibility = L.z > HORIZON_EPSILON ? visibilityToward(uv, t, L) : 1.0;
-    // The macro-surface gates the light: fades out as the light sinks below the plane.
+    // The macro-surface gates the light: fades out as the light sinks below its tangent plane.
     float macro = clamp(4.0 * L.z, 0.0, 1.0);
     float ndl = max(dot(n, L), 0.0);
     vec3 H = normalize(L - V);

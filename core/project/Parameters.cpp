@@ -17,6 +17,7 @@ std::string_view productName(Product p) {
     case Product::Cones: return "cones";
     case Product::Environment: return "environment";
     case Product::ProbePreview: return "probe preview";
+    case Product::Macro: return "macro";
     }
     return "unknown";
 }
@@ -72,6 +73,9 @@ const EnumTable& displayTable() {
         {int(DisplayMode::Normals), "normals", "Normals"},
         {int(DisplayMode::Depth), "depth", "Depth at hit"},
         {int(DisplayMode::HitSteps), "hit-steps", "Hit steps (heat map)"},
+        {int(DisplayMode::Wireframe), "wireframe", "Wireframe over albedo"},
+        {int(DisplayMode::TangentFrame), "tangents", "Tangent frame"},
+        {int(DisplayMode::HoleMask), "mask", "Hole mask"},
     };
     static const EnumTable table{choices, "display mode"};
     return table;
@@ -214,6 +218,14 @@ std::vector<Parameter> makeTable() {
         real(P::DepthScale, "model.depth_scale", "Depth scale", 1e-6, 10.0, U::DepthScale, normals,
              RELIEVO_NUMBER(render.depthScale), 0.001, 1.0, 0.005, 3),
         boolean(P::Tiling, "model.tiling", "Tiling", normals | cones, RELIEVO_NUMBER(render.tiling)),
+        boolean(P::DemoModel, "model.demo_model", "Demo model", modelProducts | macroProducts, RELIEVO_NUMBER(model.demoModel)),
+        text(P::GeometryPath, ParamKind::Path, "model.geometry", "Geometry image", macroProducts,
+             RELIEVO_TEXT(model.geometryPath)),
+        text(P::MeshPath, ParamKind::Path, "model.mesh", "Mesh", macroProducts, RELIEVO_TEXT(model.meshPath)),
+        integer(P::TriangleSize, "model.triangle_size", "Triangle size", 1, limits::maxImageSide, U::TriangleSize,
+                macroProducts, RELIEVO_NUMBER(model.triangleSize)),
+        real(P::AdaptiveError, "model.adaptive_error", "Adaptive error", 0.0, 1e6, U::AdaptiveError, macroProducts,
+             RELIEVO_NUMBER(model.adaptiveError), 0.0, 10.0, 0.001, 4),
 
         enumeration(P::Method, "algorithm.method", "Method", methodTable(), cones, RELIEVO_NUMBER(render.method)),
         boolean(P::Shadows, "algorithm.shadows", "Self-shadows", view, RELIEVO_NUMBER(render.shadows)),

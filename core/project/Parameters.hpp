@@ -21,8 +21,8 @@
 namespace relievo {
 
 // ---- Derived products (core/scene) and the view. ----
-enum class Product : std::uint8_t { View, Model, Normals, Cones, Environment, ProbePreview };
-inline constexpr int productCount = 6;
+enum class Product : std::uint8_t { View, Model, Normals, Cones, Environment, ProbePreview, Macro };
+inline constexpr int productCount = 7;
 
 // A small set of products.
 class Products {
@@ -48,10 +48,12 @@ private:
     std::uint8_t bits_ = 0;
 };
 constexpr Products operator|(Product a, Product b) { return Products(a) | Products(b); }
-std::string_view productName(Product p);  // "view", "model", "normals", "cones", "environment", "probe preview"
+std::string_view productName(Product p);  // "view", "model", "normals", "cones", "environment", "probe preview", "macro"
 
 // What a model input invalidates: every product made from the model.
 inline constexpr Products modelProducts = Product::View | Product::Model | Product::Normals | Product::Cones;
+// What a macrostructure input (geometry image, mesh, triangle size, adaptive error) invalidates.
+inline constexpr Products macroProducts = Product::View | Product::Macro;
 // What an environment input invalidates.
 inline constexpr Products environmentProducts = Product::View | Product::Environment | Product::ProbePreview;
 
@@ -79,6 +81,8 @@ enum class UndoId : int {
     ShadowEpsilon,
     CameraFov,
     StepsLinearGrazing,
+    TriangleSize,
+    AdaptiveError,
     Zoom = 1000,   // wheel notches in the viewport
     LightWheel,    // wheel notches in light mode
 };
@@ -115,6 +119,7 @@ std::optional<LightingMode> parseLighting(std::string_view name);
 enum class Param : std::uint8_t {
     // model
     ModelDemo, DepthPath, ColorPath, NormalsPath, ReliefPath, ConePath, Invert, Normalise, Channel, DepthScale, Tiling,
+    DemoModel, GeometryPath, MeshPath, TriangleSize, AdaptiveError,
     // algorithm
     Method, Shadows, ShadowEpsilon, Filtering, Display, SplitView, SplitMethod,
     // lighting (environment)

@@ -209,8 +209,11 @@ Project projectFromJson(const std::string& text, const std::string& projectPath)
         case ParamKind::Colour: in.colour(key, prm.colour(p)); break;
         }
     }
-    if (!p.model.demo && p.model.depthPath.empty() && p.model.reliefPath.empty())
+    if (!p.model.demo && !p.model.demoModel && p.model.depthPath.empty() && p.model.reliefPath.empty())
         in.fail("model", "names no depth map and is not the demo");
+    if (int(p.model.demoModel) + int(!p.model.geometryPath.empty()) + int(!p.model.meshPath.empty()) > 1)
+        in.fail("model", "names more than one macrostructure (demo model, geometry image, mesh): choose one");
+    if (p.model.demo && p.model.demoModel) in.fail("model", "is both the demo wall and the demo model");
     return p;
 }
 
@@ -252,6 +255,8 @@ std::vector<MissingInput> missingInputs(const Project& p) {
     check("normals", p.model.normalsPath);
     check("relief", p.model.reliefPath);
     check("cone", p.model.conePath);
+    check("geometry", p.model.geometryPath);
+    check("mesh", p.model.meshPath);
     check("probe", p.probe.probePath);
     check("light set", p.probe.lightSetPath);
     return out;

@@ -21,6 +21,15 @@ struct ModelInputs {
     bool invert = false;
     bool normalise = false;
     std::string channel;
+    // The macrostructure (docs/ALGORITHMS.md §7): the plane unless one of these names a model.
+    // The maps above are in the model's uv layout. `demoModel` is the built-in curved wall
+    // (geometry, depth and colour procedural; `demo` is then false).
+    bool demoModel = false;
+    std::string geometryPath;  // a geometry image (float EXR / TIFF, RGB = xyz)
+    std::string meshPath;      // a textured mesh (OBJ, PLY, glTF / GLB)
+    int triangleSize = 20;     // geometry images: vertices every k pixels
+    double adaptiveError = 0.0;  // world units; > 0 merges flat regions under this bound
+    bool hasMacro() const { return demoModel || !geometryPath.empty() || !meshPath.empty(); }
     bool operator==(const ModelInputs&) const = default;
 };
 

@@ -42,7 +42,10 @@ enum class ToneMap { Clamp, Reinhard, Aces };
 enum class LightingMode { PointLight, LightSet, SH9 };
 
 // What the viewport shows: the lit result, or one of the inputs at the method's hit point.
-enum class DisplayMode { Shaded, Albedo, Normals, Depth, HitSteps };
+// Wireframe: the sampled macro triangles over the albedo; TangentFrame: the interpolated tangent
+// (RGB = T·½ + ½ in world space); HoleMask: white where the surface has data, yellow where the colour
+// map marks texels no photograph saw, black where a geometry image has no surface.
+enum class DisplayMode { Shaded, Albedo, Normals, Depth, HitSteps, Wireframe, TangentFrame, HoleMask };
 
 // Linear steps that grow toward grazing views (ALGORITHMS.md §3.7): n = mix(grazing, normal,
 // cos θ_V), rounded, with `normal` = StepCounts::linear (the count straight down) and `grazing`

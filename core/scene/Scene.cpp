@@ -2,15 +2,25 @@
 
 #include "core/Error.hpp"
 #include "core/Limits.hpp"
+#include "core/geometry/DemoModel.hpp"
+#include "core/geometry/GeometryImage.hpp"
+#include "core/geometry/MeshImport.hpp"
+#include "core/geometry/Simplify.hpp"
+#include "core/geometry/Tangents.hpp"
+#include "core/image/ColorMap.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/image/NormalMap.hpp"
 #include "core/lighting/Probe.hpp"
 #include "core/relief/Method.hpp"
 #include "core/relief/ReliefInputs.hpp"
 
+#include <glm/geometric.hpp>
+#include <glm/common.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace relievo::scene {
 
@@ -38,7 +48,107 @@ ReliefInputOptions loadOptions(const ModelKey& key) {
 
 }  // namespace
 
-ModelKey modelKey(const Project& project) { return ModelKey{project.model}; }
+ModelKey modelKey(const Project& project) {
+    ModelKey key{project.model};
+    // The macrostructure has its own product: changing it reloads no map.
+    key.inputs.geometryPath.clear();
+    key.inputs.meshPath.clear();
+    key.inputs.triangleSize = ModelInputs{}.triangleSize;
+    key.inputs.adaptiveError = 0.0;
+    return key;
+}
+
+std::optional<MacroKey> macroKey(const Project& project) {
+    const ModelInputs& m = project.model;
+    if (!m.hasMacro()) return std::nullopt;
+    MacroKey k;
+    k.demoModel = m.demoModel;
+    k.geometryPath = m.demoModel ? std::string() : m.geometryPath;
+    k.meshPath = m.demoModel || !m.geometryPath.empty() ? std::string() : m.meshPath;
+    if (k.meshPath.empty()) k.triangleSize = m.triangleSize;  // meshes have no grid
+    k.adaptiveError = m.adaptiveError;
+    return k;
+}
+
+namespace {
+
+std::string grouped(std::size_t n) {
+    std::string digits = std::to_string(n), out;
+    for (std::size_t i = 0; i < digits.size(); ++i) {
+        if (i > 0 && (digits.size() - i) % 3 == 0) out += "\u202f";  // narrow no-break space
+        out += digits[i];
+    }
+    return out;
+}
+
+void boundingSphere(const Mesh& mesh, glm::dvec3& centre, double& radius) {
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    for (const glm::vec3& p : mesh.positions) {
+        lo = glm::min(lo, glm::dvec3(p));
+        hi = glm::max(hi, glm::dvec3(p));
+    }
+    centre = mesh.positions.empty() ? glm::dvec3(0.0) : 0.5 * (lo + hi);
+    radius = 0.0;
+    for (const glm::vec3& p : mesh.positions) radius = std::max(radius, glm::length(glm::dvec3(p) - centre));
+}
+
+}  // namespace
+
+std::string Macro::info() const {
+    std::string s = grouped(stats.triangles) + " triangles";
+    if (stats.gridTriangles && stats.gridTriangles != stats.triangles)
+        s += " (" + std::string(stats.holePixels || source != "mesh" ? "grid " : "imported ") + grouped(stats.gridTriangles) + ")";
+    if (holeMask.width) s += ", " + grouped(stats.holePixels) + " hole pixels";
+    for (const std::string& w : stats.warnings) s += "\n⚠ " + w;
+    return s;
+}
+
+Macro buildMacro(const MacroKey& key, Progress* progress) {
+    Macro m;
+    step(progress, 0.0);
+    Mesh mesh;
+    if (key.demoModel || !key.geometryPath.empty()) {
+        GeometryImage g;
+        if (key.demoModel) {
+            m.source = "demo model";
+            g = geometryFromImage(makeDemoModel().geometry, "demo model");
+        } else {
+            m.source = "geometry image";
+            m.path = key.geometryPath;
+            g = loadGeometryImage(key.geometryPath);
+        }
+        step(progress, 0.3);
+        mesh = buildGridMesh(g, key.triangleSize, &m.stats);
+        computeTangentFrames(mesh, g.aspect());
+        m.mapWidth = g.width, m.mapHeight = g.height;
+        if (g.invalidPixels > 0) {
+            m.holeMask = Image(g.width, g.height, 1);
+            for (std::size_t i = 0; i < g.valid.size(); ++i) m.holeMask.pixels[i] = g.valid[i] ? 1.0f : 0.0f;
+        }
+        m.stats.gridTriangles = m.stats.triangles;
+    } else {
+        m.source = "mesh";
+        m.path = key.meshPath;
+        ImportedMesh im = importMesh(key.meshPath);
+        mesh = std::move(im.mesh);
+        m.texturePath = im.texturePath;
+        m.stats = std::move(im.stats);
+        m.stats.gridTriangles = mesh.triangleCount();
+    }
+    step(progress, 0.6);
+    if (key.adaptiveError > 0.0) {
+        const std::size_t before = mesh.triangleCount();
+        MeshStats simplified;
+        mesh = simplifyMesh(mesh, key.adaptiveError, &simplified);
+        m.stats.gridTriangles = before;
+        for (std::string& w : simplified.warnings) m.stats.warnings.push_back(std::move(w));
+    }
+    m.stats.triangles = mesh.triangleCount();
+    boundingSphere(mesh, m.centre, m.radius);
+    m.mesh = std::make_shared<const Mesh>(std::move(mesh));
+    step(progress, 1.0);
+    return m;
+}
 
 std::string Model::info() const {
     std::string s = std::to_string(depth.width) + " × " + std::to_string(depth.height);
@@ -51,8 +161,32 @@ std::string Model::info() const {
     return s;
 }
 
+void checkMacroMaps(const Macro& macro, const Model& model, const ModelInputs& inputs) {
+    if (!macro.mapWidth || macro.path.empty()) return;  // a mesh, or the demo model's own maps
+    const std::string gi = "'" + macro.path + "'";
+    auto check = [&](const Image& map, const std::string& path, const char* role) {
+        if (map.empty() || (map.width == macro.mapWidth && map.height == macro.mapHeight)) return;
+        throw Error(gi + ": the geometry image is " + std::to_string(macro.mapWidth) + " × " + std::to_string(macro.mapHeight) +
+                    " pixels but the " + role + (path.empty() ? std::string() : " '" + path + "'") + " is " +
+                    std::to_string(map.width) + " × " + std::to_string(map.height) + "; the maps must share its parameterisation");
+    };
+    check(model.depth, inputs.reliefPath.empty() ? inputs.depthPath : inputs.reliefPath, "depth map");
+    check(model.color, inputs.colorPath, "colour map");
+}
+
 Model buildModel(const ModelKey& key, Progress* progress) {
     Model m;
+    if (key.inputs.demoModel) {
+        // The demo model's maps are procedural, like the demo wall's (docs/ALGORITHMS.md §7).
+        step(progress, 0.0);
+        DemoModel dm = makeDemoModel();
+        m.depth = std::move(dm.depth);
+        m.color = colorFromImage(dm.color, false, "demo model").rgba;
+        m.bits = "procedural";
+        step(progress, 0.9);
+        m.depthHash = hashDepth(m.depth);
+        return m;
+    }
     ReliefInputs in = loadReliefInputs(loadOptions(key), progress);
     m.depth = std::move(in.depth);
     m.suppliedNormals = std::move(in.normals);

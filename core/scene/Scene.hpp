@@ -10,10 +10,13 @@
 #include "core/Progress.hpp"
 #include "core/cones/ConeMap.hpp"
 #include "core/cones/ConeMapFile.hpp"
+#include "core/geometry/Mesh.hpp"
 #include "core/image/Image.hpp"
 #include "core/lighting/LightSet.hpp"
 #include "core/lighting/MedianCut.hpp"
 #include "core/project/Project.hpp"
+
+#include <glm/vec3.hpp>
 
 #include <cstdint>
 #include <memory>
@@ -44,6 +47,41 @@ struct Model {
     std::string info() const;     // "W × H, 16-bit, depth lo … hi" plus warnings
 };
 Model buildModel(const ModelKey& key, Progress* progress = nullptr);
+
+// ---- Macrostructure: the mesh the relief is drawn on (docs/ALGORITHMS.md §7). ----
+// No key (std::nullopt) means the plane, which the renderer makes itself from the depth map's
+// aspect. The maps are not part of the key: checkMacroMaps() holds the two products together.
+struct MacroKey {
+    bool demoModel = false;
+    std::string geometryPath, meshPath;
+    int triangleSize = 20;     // geometry images only
+    double adaptiveError = 0;  // world units; 0 = the full grid / the mesh as imported
+    bool operator==(const MacroKey&) const = default;
+};
+std::optional<MacroKey> macroKey(const Project& project);
+
+struct Macro {
+    std::shared_ptr<const Mesh> mesh;  // with normals, tangents and uvToWorld
+    MeshStats stats;
+    // Geometry images: 1 channel at the image's size, row 0 at the top, 1 = surface, 0 = hole;
+    // a relief hit landing on a hole is a silhouette. Empty for meshes.
+    Image holeMask;
+    glm::dvec3 centre{0.0};  // bounding sphere of the positions (world units)
+    double radius = 0.0;
+    std::string source;       // "demo model", "geometry image" or "mesh"
+    std::string path;         // the geometry image or mesh file (empty for the demo model)
+    std::string texturePath;  // meshes: the base-colour texture the file names (may be empty)
+    int mapWidth = 0, mapHeight = 0;  // geometry images: the size the maps must have
+    std::string info() const;  // "1 234 triangles (grid 5 000), 17 hole pixels" plus warnings
+};
+// Loads the geometry image (or the demo model's) and builds its grid at the triangle size, or
+// imports the mesh; then tangent frames and, with an adaptive error, simplification. Throws
+// Error naming the file.
+Macro buildMacro(const MacroKey& key, Progress* progress = nullptr);
+struct Model;
+// A geometry image's maps must have its size: throws Error naming the geometry image, the map
+// and both sizes otherwise (meshes and the plane take maps of any size).
+void checkMacroMaps(const Macro& macro, const Model& model, const ModelInputs& inputs);
 
 // ---- Normals: Sobel normals at the project's depth scale and tiling (or the supplied map). ----
 struct NormalsKey {

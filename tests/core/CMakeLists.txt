@@ -32,3 +32,6 @@ set_target_properties(tst_geometry PROPERTIES AUTOMOC ON)
 # The procedural demo model: the arch hole, positions on the cylinder, outward normals (issue 11).
 relievo_add_test(tst_demomodel SOURCES tst_demomodel.cpp LIBS relievo_core)
 set_target_properties(tst_demomodel PROPERTIES AUTOMOC ON)
+# The displaced-surface reference: constant and wavy planes, a cylinder, holes, bad inputs.
+relievo_add_test(tst_displaced SOURCES tst_displaced.cpp LIBS relievo_core)
+set_target_properties(tst_displaced PROPERTIES AUTOMOC ON)

@@ -52,6 +52,7 @@ Products changedKeys(const Project& a, const Project& b) {
     if (!(scene::coneKeys(a) == scene::coneKeys(b))) out |= Product::Cones;
     if (!(scene::environmentKey(a) == scene::environmentKey(b))) out |= Product::Environment;
     if (!(scene::probePreviewKey(a) == scene::probePreviewKey(b))) out |= Product::ProbePreview;
+    if (!(scene::macroKey(a) == scene::macroKey(b))) out |= Product::Macro;
     return out;
 }
 
@@ -83,6 +84,9 @@ std::vector<Project> bases() {
     c.render.method = Method::Interval;
     c.probe.lightSetPath = "/probes/lights.json";
     out.push_back(c);
+    Project d = a;  // a geometry image (its triangle size is live)
+    d.model.geometryPath = "/models/facade.exr";
+    out.push_back(d);
     return out;
 }
 
@@ -212,6 +216,8 @@ private slots:
             else perturb(prm, p);
         }
         p.model.demo = false;
+        p.model.demoModel = false;  // one macrostructure at most: the geometry image's path stays
+        p.model.meshPath.clear();
         const Project back = projectFromJson(projectToJson(p, file), file);
         for (const Parameter& prm : parameters()) QVERIFY2(!prm.differs(p, back), prm.label);
         QVERIFY(back == p);
