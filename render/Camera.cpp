@@ -1,5 +1,6 @@
 #include "render/Camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -12,7 +13,7 @@ glm::dvec3 directionFromAngles(double az, double el) {
 
 CameraMatrices cameraMatrices(const OrbitCamera& c, double viewportAspect) {
     CameraMatrices m;
-    const glm::dvec3 target(c.panX, c.panY, 0.0);
+    const glm::dvec3 target(c.targetX + c.panX, c.targetY + c.panY, c.targetZ);
     m.eye = target + c.distance * directionFromAngles(c.azimuth, c.elevation);
     // The screen's up is the world normal's projection onto the view plane, written out so it
     // never degenerates: (−sin e cos a, −sin e sin a, cos e). Below the zenith it gives the
@@ -24,6 +25,15 @@ CameraMatrices cameraMatrices(const OrbitCamera& c, double viewportAspect) {
     const double nearPlane = std::max(1e-3, c.distance * 0.01);
     m.projection = glm::perspective(glm::radians(c.fovY), viewportAspect, nearPlane, c.distance * 10.0 + 10.0);
     return m;
+}
+
+void frameSphere(OrbitCamera& c, const glm::dvec3& centre, double radius, double viewportAspect) {
+    c.targetX = centre.x, c.targetY = centre.y, c.targetZ = centre.z;
+    c.panX = c.panY = 0.0;
+    const double halfY = glm::radians(c.fovY) / 2.0;
+    const double halfX = std::atan(std::tan(halfY) * std::max(viewportAspect, 1e-3));
+    const double half = std::min(halfX, halfY);
+    c.distance = std::max(radius, 1e-6) * framingMargin / std::sin(half);
 }
 
 glm::dvec4 lightVector(const Light& l) {

@@ -21,6 +21,11 @@ struct CameraMatrices {
 // through the zenith, and at az = −90° (270°) +v is up and +u to the right.
 CameraMatrices cameraMatrices(const OrbitCamera& camera, double viewportAspect);
 
+// Points the orbit at a bounding sphere (a model) and backs off until the sphere fits the
+// narrower of the two fields of view, with framingMargin to spare; pan is reset. Angles stay.
+inline constexpr double framingMargin = 1.05;
+void frameSphere(OrbitCamera& camera, const glm::dvec3& centre, double radius, double viewportAspect);
+
 // Position (w = 1) or direction toward the light (w = 0) in world space.
 glm::dvec4 lightVector(const Light& light);
 

@@ -15,12 +15,14 @@
 #include "core/io/OutputSet.hpp"
 #include "core/project/Project.hpp"
 #include "core/scene/Scene.hpp"
+#include "render/Camera.hpp"
 #include "render/HeadlessContext.hpp"
 #include "render/Renderer.hpp"
 #include "render/SceneUpload.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -37,7 +39,13 @@ struct RenderArgs {
     bool fixedSteps = false;
     int grazingSteps = RenderSettings{}.grazingLinearSteps;
     std::string filtering = "on";
-    std::string camera = "30,60,1.6";
+    std::string camera;  // empty: 30,60,1.6 on the plane; a model is framed (its bounding sphere)
+    std::string target;  // empty: the plane's centre, or a model's bounding-sphere centre
+    // The macrostructure (docs/ALGORITHMS.md §7)
+    std::string geometry, mesh;
+    bool demoModel = false;
+    int triangleSize = ModelInputs{}.triangleSize;
+    double adaptive = 0.0;
     double fov = 45.0;
     std::string light = "135,45";
     std::string lightColor = "1,1,1";
@@ -78,12 +86,17 @@ RenderSettings settingsFrom(const RenderArgs& a) {
     s.filtering = a.filtering == "on";
     s.depthScale = a.inputs.depthScale;
     s.tiling = a.inputs.tiling;
-    auto cam = parseNumberList("--camera", a.camera, 3, 3, "AZ,EL,DIST (degrees, degrees, plane widths)");
+    auto cam = parseNumberList("--camera", a.camera.empty() ? "30,60,1.6" : a.camera, 3, 3,
+                               "AZ,EL,DIST (degrees, degrees, plane widths or world units)");
     if (cam[1] <= 0.0 || cam[1] > 90.0) throw Error("--camera: elevation must be in (0, 90] degrees, got '" + a.camera + "'");
     if (cam[2] <= 0.0) throw Error("--camera: distance must be positive, got '" + a.camera + "'");
     s.camera.azimuth = cam[0], s.camera.elevation = cam[1], s.camera.distance = cam[2];
     if (a.fov <= 0.0 || a.fov >= 180.0) throw Error("--fov: must be between 0 and 180 degrees");
     s.camera.fovY = a.fov;
+    if (!a.target.empty()) {
+        auto t = parseNumberList("--target", a.target, 3, 3, "X,Y,Z (world units)");
+        s.camera.targetX = t[0], s.camera.targetY = t[1], s.camera.targetZ = t[2];
+    }
     auto light = parseNumberList("--light", a.light, 2, 3, "AZ,EL or AZ,EL,DIST");
     s.light.azimuth = light[0], s.light.elevation = light[1];
     if (light.size() == 3) {
@@ -112,7 +125,14 @@ Project projectFrom(const RenderArgs& a) {
     Project p;
     p.render = settingsFrom(a);
     ModelInputs& m = p.model;
-    m.demo = a.inputs.demo;
+    m.demo = a.inputs.demo && !a.demoModel;
+    m.demoModel = a.demoModel;
+    m.geometryPath = a.geometry;
+    m.meshPath = a.mesh;
+    m.triangleSize = a.triangleSize;
+    m.adaptiveError = a.adaptive;
+    if (int(a.demoModel) + int(!a.geometry.empty()) + int(!a.mesh.empty()) > 1)
+        throw Error("render: give one of --geometry, --mesh and --demo-model");
     m.depthPath = a.inputs.depthPath;
     m.colorPath = a.inputs.colorPath;
     m.normalsPath = a.inputs.normalsPath;
@@ -223,10 +243,24 @@ Image hitsImage(const Image& rays, const Image& hits) {
 }
 const std::vector<std::string> hitChannelNames = {"entry.u", "entry.v", "step.u", "step.v",
                                                   "hit.u",   "hit.v",   "hit.depth", "hit.valid"};
+// Models add the entry point's triangle (index + 1, 0 = none) and its barycentrics b1, b2.
+const std::vector<std::string> meshHitChannelNames = {"triangle", "bary.1", "bary.2"};
+
+Image withMeshHits(const Image& hits, const Image& mesh) {
+    Image out(hits.width, hits.height, hits.channels + mesh.channels);
+    for (std::size_t i = 0, n = std::size_t(hits.width) * hits.height; i < n; ++i) {
+        for (int c = 0; c < hits.channels; ++c) out.pixels[i * out.channels + c] = hits.pixels[i * hits.channels + c];
+        for (int c = 0; c < mesh.channels; ++c) out.pixels[i * out.channels + hits.channels + c] = mesh.pixels[i * mesh.channels + c];
+    }
+    return out;
+}
 
 int runRender(const RenderArgs& a) {
-    if (a.project.empty() && a.cone.empty() && !a.inputs.demo && a.inputs.depthPath.empty() && a.inputs.reliefPath.empty())
-        throw Error("render: give --depth (or --relief, --cone, --demo or --project)");
+    if (a.project.empty() && a.cone.empty() && !a.inputs.demo && !a.demoModel && a.inputs.depthPath.empty() &&
+        a.inputs.reliefPath.empty())
+        throw Error("render: give --depth (or --relief, --cone, --demo, --demo-model or --project)");
+    if ((!a.geometry.empty() || !a.mesh.empty() || a.demoModel) && !a.cone.empty())
+        throw Error("--cone: not with a model (--geometry, --mesh, --demo-model); cone maps are computed or cached for them");
     if (!a.cone.empty() && !methodUsesConeMap(parseMethod(a.method).value_or(Method::Relief)))
         throw Error("--cone: the method '" + a.method + "' uses no cone map (choose cone, cone-secant or cone-conservative)");
 
@@ -239,10 +273,32 @@ int runRender(const RenderArgs& a) {
             throw Error(quotedPath(a.project) + ": its " + m.role + " image " + quotedPath(m.path) + " was not found");
     } else {
         project = projectFrom(a);
-        hasModel = a.inputs.demo || !a.inputs.depthPath.empty() || !a.inputs.reliefPath.empty();
+        hasModel = a.inputs.demo || a.demoModel || !a.inputs.depthPath.empty() || !a.inputs.reliefPath.empty();
     }
     int width = 0, height = 0;
     parseSize("--size", a.size, limits::maxImageSide, width, height);
+    // The macrostructure first: a mesh may name its colour texture, used when no colour map is given.
+    std::optional<scene::Macro> macro;
+    if (const auto key = scene::macroKey(project)) {
+        TerminalProgress bar("model");
+        macro = scene::buildMacro(*key, &bar);
+        warn(macro->stats.warnings);
+        std::error_code ec;
+        if (project.model.colorPath.empty() && !macro->texturePath.empty()) {
+            if (std::filesystem::exists(macro->texturePath, ec)) project.model.colorPath = macro->texturePath;
+            else warn({quotedPath(macro->path) + " names the texture " + quotedPath(macro->texturePath) + ", which is missing"});
+        }
+        if (a.project.empty()) {
+            if (a.target.empty() || a.camera.empty()) {
+                render::OrbitCamera framed = project.render.camera;
+                render::frameSphere(framed, macro->centre, macro->radius, double(width) / height);
+                if (a.target.empty())
+                    project.render.camera.targetX = framed.targetX, project.render.camera.targetY = framed.targetY,
+                    project.render.camera.targetZ = framed.targetZ;
+                if (a.camera.empty()) project.render.camera.distance = framed.distance;
+            }
+        }
+    }
     requireExtension("-o", a.output, {".png", ".exr"});
     if (!a.hits.empty()) requireExtension("--hits", a.hits, {".exr"});
     // All or nothing: both files go to temporaries, renamed only when both are complete.
@@ -256,6 +312,7 @@ int runRender(const RenderArgs& a) {
     const SceneProducts products = methodUsesConeMap(project.render.method) && !a.cone.empty()
                                        ? withConeFile(a.cone, project, hasModel, maxSize)
                                        : fromProject(project);
+    if (macro) scene::checkMacroMaps(*macro, products.model, project.model);
     std::optional<scene::Environment> environment;
     if (scene::environmentUsed(project)) {
         environment = scene::buildEnvironment(*scene::environmentKey(project));
@@ -266,6 +323,7 @@ int runRender(const RenderArgs& a) {
     render::Renderer renderer;
     renderer.initialize(render::HeadlessContext::loader());
     renderer.setScene({products.model.depth, products.normals, products.model.color, products.cone, products.coneKind});
+    if (macro) renderer.setMesh(macro->mesh, macro->holeMask);
     render::uploadEnvironment(renderer, environment ? &*environment : nullptr);
     render::OffscreenTarget target(renderer);
     target.resize(width, height);
@@ -280,8 +338,13 @@ int runRender(const RenderArgs& a) {
         });
     }
     if (!a.hits.empty()) {
-        const Image hits = hitsImage(renderer.readRays(), renderer.readHits());
-        outputs.write(a.hits, [&](const std::string& tmp) { writeImage(tmp, hits, {PixelFormat::Float, hitChannelNames}); });
+        Image hits = hitsImage(renderer.readRays(), renderer.readHits());
+        std::vector<std::string> names = hitChannelNames;
+        if (macro) {
+            hits = withMeshHits(hits, renderer.readMeshHits());
+            names.insert(names.end(), meshHitChannelNames.begin(), meshHitChannelNames.end());
+        }
+        outputs.write(a.hits, [&](const std::string& tmp) { writeImage(tmp, hits, {PixelFormat::Float, names}); });
     }
     renderer.release();
     outputs.commit();
@@ -297,6 +360,19 @@ void addRenderCommand(CLI::App& app, Commands& commands) {
     auto* optProject = render->add_option("--project", r->project, "Render a saved .relievo project (its model and settings)");
     render->add_option("--depth", r->inputs.depthPath, "Depth map (0 = top, 1 = deepest)")->excludes(optProject);
     render->add_flag("--demo", r->inputs.demo, "Use the built-in demo wall instead of --depth/--color")->excludes(optProject);
+    render->add_option("--geometry", r->geometry, "A geometry image (float EXR/TIFF, RGB = xyz) as the macrostructure")
+        ->excludes(optProject);
+    render->add_option("--mesh", r->mesh, "A textured mesh (OBJ, PLY, glTF/GLB) as the macrostructure; its texture is the "
+                                          "colour map unless --color is given")
+        ->excludes(optProject);
+    render->add_flag("--demo-model", r->demoModel, "The built-in curved wall with an arch (geometry and maps procedural)")
+        ->excludes(optProject);
+    render->add_option("--triangle-size", r->triangleSize, "Geometry images: a vertex every K pixels")
+        ->check(rangeOf(Param::TriangleSize))
+        ->capture_default_str();
+    render->add_option("--adaptive", r->adaptive, "Merge flat regions under this geometric error (world units; 0 = off)")
+        ->check(rangeOf(Param::AdaptiveError));
+    render->add_option("--target", r->target, "X,Y,Z: the orbit centre (default: the plane's or the model's centre)");
     render->add_option("--color", r->inputs.colorPath, "Colour map (sRGB integer or linear float)")->excludes(optProject);
     auto* optN = render->add_option("--normals", r->inputs.normalsPath, "Supplied normal map instead of Sobel normals");
     render->add_option("--relief", r->inputs.reliefPath, "Packed relief texture (RGB = normal, A = depth)")->excludes(optN);
@@ -312,7 +388,9 @@ void addRenderCommand(CLI::App& app, Commands& commands) {
                        "Filtered lookups: mipmapped colour/normal maps and a depth search at the pixel's footprint (on or off)")
         ->capture_default_str();
     render->add_option("--depth-scale", r->inputs.depthScale, "Relief depth in plane widths")->check(CLI::PositiveNumber)->capture_default_str();
-    render->add_option("--camera", r->camera, "AZ,EL,DIST: degrees from +u toward +v, degrees above the plane, plane widths")->capture_default_str();
+    render->add_option("--camera", r->camera,
+                       "AZ,EL,DIST: degrees from +x toward +y, degrees above the xy plane, distance (plane widths; world units "
+                       "for a model). Default 30,60,1.6; a model is framed at 30,60");
     render->add_option("--fov", r->fov, "Vertical field of view, degrees")->capture_default_str();
     render->add_option("--light", r->light, "AZ,EL toward a distant light, or AZ,EL,DIST for a point light")->capture_default_str();
     render->add_option("--light-color", r->lightColor, "Light colour R,G,B (linear)")->capture_default_str();
@@ -340,12 +418,12 @@ void addRenderCommand(CLI::App& app, Commands& commands) {
     render->add_option("--cone", r->cone, "Cone map (from relievo-cli conemap) for the cone methods; default: computed or cached");
     auto inputs = [r] {
         std::vector<std::string> files{r->inputs.depthPath, r->inputs.colorPath, r->inputs.normalsPath, r->inputs.reliefPath,
-                                       r->probe, r->cone};
+                                       r->probe, r->cone, r->geometry, r->mesh};
         if (!r->project.empty()) {
             try {
                 const Project p = loadProjectFile(r->project);
                 for (const std::string* f : {&p.model.depthPath, &p.model.colorPath, &p.model.normalsPath, &p.model.reliefPath,
-                                             &p.model.conePath, &p.probe.probePath})
+                                             &p.model.conePath, &p.probe.probePath, &p.model.geometryPath, &p.model.meshPath})
                     files.push_back(*f);
             } catch (const Error&) {
             }

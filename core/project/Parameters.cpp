@@ -287,6 +287,12 @@ std::vector<Parameter> makeTable() {
              -10.0, 10.0, 0.01, 3),
         real(P::CameraPanY, "camera.pan_y", "Camera pan y", -1e4, 1e4, U::None, view, RELIEVO_NUMBER(render.camera.panY),
              -10.0, 10.0, 0.01, 3),
+        real(P::CameraTargetX, "camera.target_x", "Orbit centre x", -1e6, 1e6, U::None, view,
+             RELIEVO_NUMBER(render.camera.targetX), -1e6, 1e6, 0.01, 3),
+        real(P::CameraTargetY, "camera.target_y", "Orbit centre y", -1e6, 1e6, U::None, view,
+             RELIEVO_NUMBER(render.camera.targetY), -1e6, 1e6, 0.01, 3),
+        real(P::CameraTargetZ, "camera.target_z", "Orbit centre z", -1e6, 1e6, U::None, view,
+             RELIEVO_NUMBER(render.camera.targetZ), -1e6, 1e6, 0.01, 3),
 
         real(P::LightAzimuth, "light.azimuth", "Light azimuth", -big, big, U::LightAzimuth, view,
              RELIEVO_NUMBER(render.light.azimuth), -360.0, 360.0, 5.0, 1, deg),

@@ -130,7 +130,8 @@ enum class Param : std::uint8_t {
     // steps
     StepsLinear, StepsBinary, StepsSecant, StepsIterations, StepsCone, StepsAdaptive, StepsLinearGrazing,
     // camera
-    CameraAzimuth, CameraElevation, CameraDistance, CameraFov, CameraPanX, CameraPanY,
+    CameraAzimuth, CameraElevation, CameraDistance, CameraFov, CameraPanX, CameraPanY, CameraTargetX, CameraTargetY,
+    CameraTargetZ,
     // light and material
     LightAzimuth, LightElevation, LightIsPoint, LightDistance, LightColor, Ambient, Specular, Shininess,
     // display

@@ -15,6 +15,9 @@ struct OrbitCamera {
     double distance = 1.6;    // plane widths
     double fovY = 45.0;       // vertical field of view, degrees
     double panX = 0.0, panY = 0.0;  // target offset on the plane (plane units)
+    // The orbit centre (world units): the plane's centre, or a model's bounding-sphere centre
+    // when the view frames it (render/Camera.hpp, frameSphere). The pan is added in x and y.
+    double targetX = 0.0, targetY = 0.0, targetZ = 0.0;
     bool operator==(const OrbitCamera&) const = default;
 };
 
