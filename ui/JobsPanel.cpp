@@ -52,6 +52,7 @@ QString productLabel(JobKind kind) {
     case JobKind::ConservativeCones: return JobsPanel::tr("Cone map (conservative)");
     case JobKind::Environment: return JobsPanel::tr("Environment");
     case JobKind::ProbePreview: return JobsPanel::tr("Probe preview");
+    case JobKind::Macro: return JobsPanel::tr("Model mesh");
     }
     return {};
 }
@@ -68,7 +69,7 @@ void JobsPanel::rebuild() {
     bool anyStopped = false;
     if (scheduler_) {
         for (JobKind kind : {JobKind::Model, JobKind::Normals, JobKind::RelaxedCones, JobKind::ConservativeCones,
-                             JobKind::Environment, JobKind::ProbePreview}) {
+                             JobKind::Environment, JobKind::ProbePreview, JobKind::Macro}) {
             const ProductState state = scheduler_->state(kind);
             if (state != ProductState::Cancelled && state != ProductState::Failed) continue;
             anyStopped = true;

@@ -12,6 +12,8 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QGroupBox>
+#include <QSpinBox>
 #include <QFutureWatcher>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -128,6 +130,43 @@ ModelPanel::ModelPanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     coneRow->addWidget(computeCones_);
     form->addRow(QString(), coneRow);
 
+    // The macrostructure: the surface the relief is drawn on (the plane unless a model is named).
+    auto* macroBox = new QGroupBox(tr("Macrostructure"));
+    macroBox->setObjectName(QStringLiteral("macroGroup"));
+    macroBox->setToolTip(tr("The surface the relief is drawn on: the plane, or a model whose uv layout the maps above follow"));
+    auto* macroForm = new QFormLayout(macroBox);
+    macroForm->addRow(tr("Geometry image"),
+                      row(geometry_, clearGeometry_, "geometry",
+                          tr("A geometry image (float EXR or TIFF, RGB = x, y, z per pixel; alpha 0 or NaN = hole); "
+                             "the depth and colour maps must have its size"),
+                          &ModelPanel::chooseGeometry, &ModelPanel::clearMacro));
+    macroForm->addRow(tr("Mesh"), row(mesh_, clearMesh_, "mesh",
+                                      tr("A textured mesh (OBJ, PLY, glTF or GLB) with uv coordinates; the maps follow its uv layout"),
+                                      &ModelPanel::chooseMesh, &ModelPanel::clearMacro));
+    {
+        QSpinBox* size = controls_->integer(Param::TriangleSize);
+        size->setObjectName(QStringLiteral("triangleSizeBox"));
+        size->setToolTip(tr("Geometry images: a vertex every this many pixels (smaller: more triangles). Not used for meshes."));
+        triangleSize_ = size;
+        QDoubleSpinBox* error = controls_->real(Param::AdaptiveError);
+        error->setObjectName(QStringLiteral("adaptiveErrorBox"));
+        error->setSpecialValueText(tr("off"));
+        error->setToolTip(tr("Merges flat regions while the surface moves less than this (world units); 0 = off: "
+                             "the full grid, or the mesh as imported"));
+        adaptiveError_ = error;
+        macroForm->addRow(parameterLabel(Param::TriangleSize), size);
+        macroForm->addRow(parameterLabel(Param::AdaptiveError), error);
+    }
+    macroInfo_ = new QLabel;
+    macroInfo_->setObjectName(QStringLiteral("macroInfo"));
+    macroInfo_->setWordWrap(true);
+    macroInfo_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    macroInfo_->setToolTip(tr("Triangles of the mesh drawn (and of the full grid or the imported mesh), hole pixels"));
+    macroForm->addRow(tr("Mesh"), macroInfo_);
+    form->addRow(macroBox);
+    connect(geometry_, &FileDropEdit::fileDropped, this, &ModelPanel::setGeometryFile);
+    connect(mesh_, &FileDropEdit::fileDropped, this, &ModelPanel::setMeshFile);
+
     notice_ = new QLabel;
     notice_->setObjectName(QStringLiteral("modelNotice"));
     notice_->setWordWrap(true);
@@ -199,8 +238,15 @@ ModelPanel::ModelPanel(Document* doc, Scheduler* scheduler, QWidget* parent)
         scheduler_->requestModel(tr("Normalise depth"), [on](Project& p) { p.model.normalise = on; });
     });
     controls_->onChange({Param::ModelDemo, Param::DepthPath, Param::ColorPath, Param::ConePath, Param::Invert, Param::Normalise,
-                         Param::Channel},
+                         Param::Channel, Param::DemoModel, Param::GeometryPath, Param::MeshPath},
                         [this] { showInputs(); });
+    connect(scheduler_, &Scheduler::macroChanged, this, &ModelPanel::useMeshTexture);
+    connect(scheduler_, &Scheduler::modelChanged, this, &ModelPanel::useMeshTexture);
+    connect(scheduler_, &Scheduler::macroChanged, this, &ModelPanel::showMacro);
+    connect(scheduler_, &Scheduler::productStateChanged, this, &ModelPanel::showMacro);
+    connect(doc_, &Document::changed, this, [this](const ChangeSet& c) {
+        if (c.touches(Product::Macro)) showMacro();
+    });
     connect(scheduler_, &Scheduler::requestFailed, this, [this](const QString& m) { showNotice(tr("Not loaded: %1").arg(m)); });
     // A request that did not reach the document: show the document's values again (and the
     // channels of the file that failed, for a colour image to be read by one channel).
@@ -220,15 +266,23 @@ ModelPanel::ModelPanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     controls_->refreshAll();
     showModel();
     showCones();
+    showMacro();
 }
 
 void ModelPanel::showInputs() {
     const ModelInputs& m = doc_->project().model;
     const QSignalBlocker b1(invert_), b2(normalise_);
-    depth_->setText(m.demo ? tr("(demo wall)") : QString::fromStdString(m.depthPath));
-    color_->setText(m.demo ? tr("(demo wall)") : QString::fromStdString(m.colorPath));
+    const QString procedural = m.demoModel ? tr("(demo model)") : tr("(demo wall)");
+    depth_->setText(m.demo || m.demoModel ? procedural : QString::fromStdString(m.depthPath));
+    color_->setText(m.demo || m.demoModel ? procedural : QString::fromStdString(m.colorPath));
+    geometry_->setText(m.demoModel ? tr("(demo model)") : QString::fromStdString(m.geometryPath));
+    mesh_->setText(m.demoModel || !m.geometryPath.empty() ? QString() : QString::fromStdString(m.meshPath));
+    clearGeometry_->setEnabled(m.demoModel || !m.geometryPath.empty());
+    clearMesh_->setEnabled(!m.meshPath.empty());
+    triangleSize_->setEnabled(m.demoModel || !m.geometryPath.empty());  // meshes have no grid
+    adaptiveError_->setEnabled(m.hasMacro());
     cone_->setText(QString::fromStdString(m.conePath));
-    clearDepth_->setEnabled(!m.demo);
+    clearDepth_->setEnabled(!m.demo);  // the demo model's: back to the demo wall
     clearColor_->setEnabled(!m.demo && !m.colorPath.empty());
     clearCone_->setEnabled(!m.conePath.empty());
     invert_->setChecked(m.invert);
@@ -396,7 +450,16 @@ void ModelPanel::setFiles(const QString& depthPath, const QString& colorPath) {
     scheduler_->requestModel(color.empty() ? tr("Open depth map") : tr("Open depth and colour maps"), [depth, color](Project& p) {
         // A new depth map starts afresh: the previous one's colour, normal and cone maps, its
         // inversion and channel belong to it. The same file again keeps them (a reload).
-        if (p.model.demo || p.model.depthPath != depth) p.model = ModelInputs{};
+        if (p.model.demo || p.model.demoModel || p.model.depthPath != depth) {
+            ModelInputs fresh;  // the model's surface stays (the demo model's maps are its own)
+            if (!p.model.demoModel) {
+                fresh.geometryPath = p.model.geometryPath;
+                fresh.meshPath = p.model.meshPath;
+            }
+            fresh.triangleSize = p.model.triangleSize;
+            fresh.adaptiveError = p.model.adaptiveError;
+            p.model = fresh;
+        }
         p.model.demo = false;
         p.model.depthPath = depth;
         if (!color.empty()) p.model.colorPath = color;
@@ -424,8 +487,18 @@ void ModelPanel::setChannel(const QString& channel) {
 
 void ModelPanel::clearDepth() {
     scheduler_->requestModel(tr("Clear depth map"), [](Project& p) {
-        if (p.model.reliefPath.empty()) p.model = ModelInputs{};  // nothing else gives depth: the demo wall
-        else p.model.depthPath.clear();                          // the relief texture's depth
+        if (p.model.reliefPath.empty()) {  // nothing else gives depth: the demo wall (on the model's surface)
+            ModelInputs fresh;
+            if (!p.model.demoModel) {
+                fresh.geometryPath = p.model.geometryPath;
+                fresh.meshPath = p.model.meshPath;
+            }
+            fresh.triangleSize = p.model.triangleSize;
+            fresh.adaptiveError = p.model.adaptiveError;
+            p.model = fresh;
+        } else {
+            p.model.depthPath.clear();  // the relief texture's depth
+        }
     });
 }
 
@@ -435,6 +508,86 @@ void ModelPanel::clearColor() {
 
 void ModelPanel::clearConeMap() {
     scheduler_->requestModel(tr("Clear cone map"), [](Project& p) { p.model.conePath.clear(); });
+}
+
+QString ModelPanel::macroInfo() const { return macroInfo_->text(); }
+
+void ModelPanel::showMacro() {
+    QString text;
+    switch (scheduler_->state(JobKind::Macro)) {
+    case ProductState::NotNeeded: text = tr("Plane"); break;
+    case ProductState::Waiting:
+    case ProductState::Running: text = tr("building…"); break;
+    case ProductState::Ready: text = scheduler_->macro() ? scheduler_->macro()->info : tr("building…"); break;
+    case ProductState::Cancelled: text = tr("cancelled (Jobs panel: Compute)"); break;
+    case ProductState::Failed: text = tr("failed: %1").arg(scheduler_->failure(JobKind::Macro)); break;
+    }
+    macroInfo_->setText(text);
+}
+
+void ModelPanel::useMeshTexture() {
+    const auto macro = scheduler_->macro();
+    const ModelInputs& m = doc_->project().model;
+    if (!macro || macro->macro.texturePath.empty() || m.demo || m.demoModel || !m.colorPath.empty()) return;
+    const auto model = scheduler_->model();
+    if (!model || !(model->key == scene::modelKey(doc_->project()))) return;  // the maps being loaded may bring one
+    const QString texture = QString::fromStdString(macro->macro.texturePath);
+    const QString offeredFor = QString::fromStdString(m.meshPath + '\n' + m.depthPath + '\n' + m.reliefPath);
+    if (offeredFor == textureOfferedFor_) return;  // once: a colour map the user cleared stays cleared
+    textureOfferedFor_ = offeredFor;
+    if (!QFileInfo::exists(texture)) {
+        showNotice(tr("The mesh names the texture '%1', which is missing").arg(texture));
+        return;
+    }
+    const std::string abs = texture.toStdString();
+    scheduler_->requestModel(tr("Use the mesh's texture"), [abs](Project& p) { p.model.colorPath = abs; });
+}
+
+void ModelPanel::chooseGeometry() {
+    const QStringList f = askForFiles(tr("Geometry image"), tr("Geometry images (*.exr *.tif *.tiff);;All files (*)"), false);
+    if (!f.isEmpty()) setGeometryFile(f.front());
+}
+
+void ModelPanel::chooseMesh() {
+    const QStringList f = askForFiles(tr("Mesh"), tr("Meshes (*.obj *.ply *.gltf *.glb);;All files (*)"), false);
+    if (!f.isEmpty()) setMeshFile(f.front());
+}
+
+namespace {
+// The demo model's maps are procedural: without it, the demo wall's (until maps are chosen).
+void leaveDemoModel(ModelInputs& m) {
+    if (!m.demoModel) return;
+    m.demoModel = false;
+    m.demo = true;
+}
+}  // namespace
+
+void ModelPanel::setGeometryFile(const QString& path) {
+    const std::string abs = QFileInfo(path).absoluteFilePath().toStdString();
+    showNotice(QString());
+    doc_->edit(tr("Open geometry image"), [abs](Project& p) {
+        leaveDemoModel(p.model);
+        p.model.meshPath.clear();
+        p.model.geometryPath = abs;
+    });
+}
+
+void ModelPanel::setMeshFile(const QString& path) {
+    const std::string abs = QFileInfo(path).absoluteFilePath().toStdString();
+    showNotice(QString());
+    doc_->edit(tr("Open mesh"), [abs](Project& p) {
+        leaveDemoModel(p.model);
+        p.model.geometryPath.clear();
+        p.model.meshPath = abs;
+    });
+}
+
+void ModelPanel::clearMacro() {
+    doc_->edit(tr("Back to the plane"), [](Project& p) {
+        leaveDemoModel(p.model);
+        p.model.geometryPath.clear();
+        p.model.meshPath.clear();
+    });
 }
 
 void ModelPanel::chooseConeMap() {

@@ -51,6 +51,17 @@ public:
     void clearDepth();
     void clearColor();
     void clearConeMap();
+    // The macrostructure (the "Macrostructure" group). Choosing a geometry image or a mesh
+    // clears the other and the demo model (whose maps then become the demo wall's); one undo
+    // step each. A mesh that names a base-colour texture gets it as colour map when the mesh
+    // lands and no colour map is set (an undo step of its own, "Use the mesh's texture").
+    void chooseGeometry();
+    void chooseMesh();
+    void setGeometryFile(const QString& path);
+    void setMeshFile(const QString& path);
+    void clearMacro();
+    // The macrostructure line: "Plane", "building…", Macro::info() or why it failed.
+    QString macroInfo() const;
 
     // What the channel box lists: the document's depth file, or the file of a load that failed
     // (a colour image: the user picks its depth channel there).
@@ -71,6 +82,8 @@ private:
     void showInputs();
     void showModel();
     void showCones();
+    void showMacro();
+    void useMeshTexture();
     void showNotice(const QString& text);
     void probeChannelFile();
     void showChannels();
@@ -85,6 +98,12 @@ private:
     QCheckBox *invert_, *normalise_;
     QLabel *notice_, *info_, *depthThumb_, *colorThumb_, *coneThumb_, *coneState_;
     QPushButton* computeCones_;
+    FileDropEdit *geometry_, *mesh_;
+    QToolButton *clearGeometry_, *clearMesh_;
+    QWidget *triangleSize_, *adaptiveError_;
+    QLabel* macroInfo_;
+    // The mesh and maps a mesh's texture was offered for (once each: a cleared colour map stays so).
+    QString textureOfferedFor_;
     Probe probe_;
     int probeGeneration_ = 0;
 };

@@ -18,6 +18,7 @@ const char* jobKindName(JobKind kind) {
     case JobKind::ConservativeCones: return "conservative cones";
     case JobKind::Environment: return "environment";
     case JobKind::ProbePreview: return "probe preview";
+    case JobKind::Macro: return "macro";
     }
     return "unknown";
 }
@@ -60,6 +61,7 @@ Scheduler::~Scheduler() {
     for (auto& c : cones_) cancel(c);
     cancel(environment_);
     cancel(preview_);
+    cancel(macro_);
 }
 
 template <class K, class V> void Scheduler::cancel(Slot<K, V>& slot) {
@@ -155,6 +157,7 @@ void Scheduler::onDocumentChanged(const ChangeSet& changes) {
         for (auto& c : cones_) clearStop(c);
         clearStop(environment_);
         clearStop(preview_);
+        clearStop(macro_);
     }
     if (changes.touches(Product::Model)) {
         failedRequest_.reset();
@@ -173,6 +176,25 @@ void Scheduler::update() {
               [this] { emit modelChanged(); });
     });
     const std::shared_ptr<const ModelProduct> model = model_.held && model_.held->key == mk ? model_.held : nullptr;
+
+    // Macrostructure: its own product (a triangle size or adaptive error change rebuilds only
+    // it); none for the plane. Built beside the model, not after it.
+    const std::optional<scene::MacroKey> mak = scene::macroKey(p);
+    if (!mak) {
+        cancel(macro_);
+        clearStop(macro_);
+    } else aim(macro_, *mak, [&] {
+        start(macro_, JobKind::Macro, tr("Build model mesh"), *mak,
+              [key = *mak](Progress& pr) {
+                  auto m = std::make_shared<MacroProduct>();
+                  m->key = key;
+                  m->macro = scene::buildMacro(key, &pr);
+                  m->info = QString::fromStdString(m->macro.info());
+                  return std::shared_ptr<const MacroProduct>(std::move(m));
+              },
+              [this] { emit macroChanged(); });
+    });
+    updateShownMacro(p);
 
     // Normals (with the model, as the renderer's scene).
     const scene::NormalsKey nk = scene::normalsKey(p);
@@ -242,6 +264,45 @@ void Scheduler::update() {
               },
               [this] { emit probePreviewChanged(); });
     });
+}
+
+void Scheduler::updateShownMacro(const Project& p) {
+    const scene::ModelKey mk = scene::modelKey(p);
+    if (!model_.settled(mk)) return;  // the maps that go with it are loading: what is shown stays
+    const std::optional<scene::MacroKey> want = scene::macroKey(p);
+    std::shared_ptr<const MacroProduct> next;
+    if (want) {
+        if (!(macro_.held && macro_.held->key == *want)) {
+            mismatch_.clear();
+            return;  // building, failed or cancelled: the last good one stays
+        }
+        next = macro_.held;
+        if (model_.held && model_.held->key == mk) {
+            try {
+                scene::checkMacroMaps(next->macro, model_.held->model, p.model);
+            } catch (const std::exception& e) {
+                const QString message = studioErrorText(QString::fromUtf8(e.what()));
+                if (message != mismatch_) {
+                    mismatch_ = message;
+                    emit failed(message);
+                    emit productStateChanged();
+                }
+                return;
+            }
+        }
+    }
+    if (!mismatch_.isEmpty()) {
+        mismatch_.clear();
+        emit productStateChanged();
+    }
+    if (next == shownMacro_) return;
+    shownMacro_ = std::move(next);
+    emit shownMacroChanged();
+}
+
+std::shared_ptr<const MacroProduct> Scheduler::macro() const {
+    const auto want = scene::macroKey(doc_->project());
+    return want && macro_.held && macro_.held->key == *want ? macro_.held : nullptr;
 }
 
 void Scheduler::updateCones(const Project& p, const std::shared_ptr<const ModelProduct>& model) {
@@ -389,6 +450,12 @@ ProductState Scheduler::state(JobKind kind) const {
         if (!(environment_.held && environment_.held->key == *ek)) return ProductState::Waiting;
         return preview_.stateFor(*pk);
     }
+    case JobKind::Macro: {
+        const auto want = scene::macroKey(p);
+        if (!want) return ProductState::NotNeeded;
+        const ProductState s = macro_.stateFor(*want);
+        return s == ProductState::Ready && !mismatch_.isEmpty() ? ProductState::Failed : s;
+    }
     }
     return ProductState::NotNeeded;
 }
@@ -402,6 +469,7 @@ QString Scheduler::failure(JobKind kind) const {
     case JobKind::ConservativeCones: return cones_[1].error;
     case JobKind::Environment: return environment_.error;
     case JobKind::ProbePreview: return preview_.error;
+    case JobKind::Macro: return mismatch_.isEmpty() ? macro_.error : mismatch_;
     }
     return {};
 }
@@ -414,13 +482,15 @@ void Scheduler::compute(JobKind kind) {
     case JobKind::ConservativeCones: clearStop(cones_[1]); break;
     case JobKind::Environment: clearStop(environment_); break;
     case JobKind::ProbePreview: clearStop(preview_); break;
+    case JobKind::Macro: clearStop(macro_); break;
     }
     update();
     emit productStateChanged();
 }
 
 bool Scheduler::ready() const {
-    if (requestJob_ || model_.job || normals_.job || cones_[0].job || cones_[1].job || environment_.job || preview_.job)
+    if (requestJob_ || model_.job || normals_.job || cones_[0].job || cones_[1].job || environment_.job || preview_.job ||
+        macro_.job)
         return false;
     const Project& p = doc_->project();
     const scene::ModelKey mk = scene::modelKey(p);
@@ -430,6 +500,7 @@ bool Scheduler::ready() const {
         for (const scene::ConeKey& k : scene::coneKeys(p))
             if (!cones_[coneIndex(k.kind)].settled(k)) return false;
     }
+    if (const auto mak = scene::macroKey(p); mak && !macro_.settled(*mak)) return false;
     if (const auto ek = scene::environmentKey(p)) {
         if (!environment_.settled(*ek)) return false;
         if (environment_.held && environment_.held->key == *ek && !preview_.settled(*scene::probePreviewKey(p))) return false;

@@ -55,13 +55,21 @@ struct EnvironmentProduct {
     QString info;  // notes and warnings, one a line
 };
 
+// The macrostructure (a geometry image's grid, an imported mesh, the demo model) with the
+// Model panel's line about it. Null in the scheduler means the plane.
+struct MacroProduct {
+    scene::MacroKey key;
+    scene::Macro macro;
+    QString info;  // Macro::info(): triangles, hole pixels, warnings
+};
+
 struct PreviewProduct {
     scene::ProbePreviewKey key;
     QImage image;  // the probe with its median-cut regions, display-referred
 };
 
 // The kinds of job the scheduler starts (the test hook records them in order).
-enum class JobKind { Model, Normals, RelaxedCones, ConservativeCones, Environment, ProbePreview };
+enum class JobKind { Model, Normals, RelaxedCones, ConservativeCones, Environment, ProbePreview, Macro };
 const char* jobKindName(JobKind kind);
 // The job that makes the cone map of `kind`.
 JobKind coneJob(ConeKind kind);
@@ -98,6 +106,13 @@ public:
     std::shared_ptr<const ConeResult> cone(ConeKind kind) const;
     std::shared_ptr<const EnvironmentProduct> environment() const { return environment_.held; }
     std::shared_ptr<const PreviewProduct> probePreview() const { return preview_.held; }
+    // The macrostructure built for the current project (null: the plane, or not built yet).
+    std::shared_ptr<const MacroProduct> macro() const;
+    // The macrostructure the viewport shows (null: the plane). It follows the project once the
+    // maps of the current model have landed too (so a new model's mesh and maps appear
+    // together) and the two fit (scene::checkMacroMaps); a macro that failed to build, or whose
+    // maps do not fit, leaves the last good one shown, with the error sent as failed().
+    std::shared_ptr<const MacroProduct> shownMacro() const { return shownMacro_; }
 
     // Every product the current project asks for has landed (or failed) and nothing runs.
     bool ready() const;
@@ -126,6 +141,8 @@ signals:
     void conesChanged();        // cone()
     void environmentChanged();  // environment()
     void probePreviewChanged(); // probePreview()
+    void macroChanged();        // macro() landed
+    void shownMacroChanged();   // shownMacro()
     void failed(const QString& message);
     // state() of some product may have changed (a job started, landed, failed or was cancelled).
     void productStateChanged();
@@ -170,6 +187,7 @@ private:
     void onDocumentChanged(const ChangeSet& changes);
     void update();
     void updateCones(const Project& p, const std::shared_ptr<const ModelProduct>& model);
+    void updateShownMacro(const Project& p);
     void cancelRequest();
 
     Document* doc_;
@@ -180,6 +198,10 @@ private:
     Slot<scene::ConeKey, ConeResult> cones_[2];  // by the key's kind: relaxed, conservative
     Slot<scene::EnvironmentKey, EnvironmentProduct> environment_;
     Slot<scene::ProbePreviewKey, PreviewProduct> preview_;
+    Slot<scene::MacroKey, MacroProduct> macro_;
+    std::shared_ptr<const MacroProduct> shownMacro_;
+    // scene::checkMacroMaps refused the current macro with the current maps (empty: they fit).
+    QString mismatch_;
     // A requestModel() in flight.
     int requestJob_ = 0;
     int requestGeneration_ = 0;

@@ -54,6 +54,13 @@ QColor powerColor(double relative) {
                   mix(stops[i].blue(), stops[i + 1].blue()));
 }
 
+// The same model (demo model, geometry image or mesh file), whatever its triangle size.
+bool sameMacroModel(const std::optional<scene::MacroKey>& key, const std::shared_ptr<const MacroProduct>& shown) {
+    if (!key || !shown) return !key && !shown;
+    return key->demoModel == shown->key.demoModel && key->geometryPath == shown->key.geometryPath &&
+           key->meshPath == shown->key.meshPath;
+}
+
 void* qtProc(const char* name) {
     return reinterpret_cast<void*>(QOpenGLContext::currentContext()->getProcAddress(name));
 }
@@ -149,11 +156,19 @@ Viewport::Viewport(Document* document, Scheduler* scheduler, QWidget* parent)
     // Every change repaints (the view is in every change set); nothing else happens here.
     connect(doc_, &Document::changed, this, qOverload<>(&QWidget::update));
     for (auto signal : {&Scheduler::sceneChanged, &Scheduler::conesChanged, &Scheduler::environmentChanged,
-                        &Scheduler::productStateChanged})
+                        &Scheduler::productStateChanged, &Scheduler::shownMacroChanged})
         connect(scheduler_, signal, this, &Viewport::sync);
     // The cone maps shown depend on the tiling of the document too (Scheduler::cone).
     connect(doc_, &Document::changed, this, [this](const ChangeSet& c) {
         if (c.has(Param::Tiling)) sync();
+        if (c.params == ChangeSet::all().params) {
+            // Open (or restored work): the project's camera is its own, the model it names is not
+            // framed when it lands; unless the view shows that model already (nothing will land).
+            const auto want = scene::macroKey(doc_->project());
+            keepCameraForMacro_ = !doc_->filePath().isEmpty() && !sameMacroModel(want, macro_);
+        } else if (c.touches(Product::Macro)) {
+            keepCameraForMacro_ = false;  // the user chose another model: it is framed when it lands
+        }
         // New and the demo at start (a document reset to an unsaved demo project) carry no saved
         // camera: frame the model once it is shown. A project file's camera is kept as saved
         // (project files do not say whether the camera was ever set, so only these are framed).
@@ -164,6 +179,11 @@ Viewport::Viewport(Document* document, Scheduler* scheduler, QWidget* parent)
         }
     });
     sync();
+}
+
+void Viewport::keepCamera() {
+    framePending_ = false;
+    keepCameraForMacro_ = !sameMacroModel(scene::macroKey(doc_->project()), macro_);
 }
 
 void Viewport::frameNewProjectWhenShown() {
@@ -219,6 +239,19 @@ void Viewport::sync() {
         environment_ = std::move(env);
         environmentPending_ = true;
     }
+    if (auto macro = scheduler_->shownMacro(); macro != macro_) {
+        const bool newModel = !sameMacroModel(macro ? std::optional<scene::MacroKey>(macro->key) : std::nullopt, macro_);
+        macro_ = std::move(macro);
+        meshPending_ = true;
+        // A newly chosen model (not another triangle size of the same one) is framed and
+        // orbited around; back to the plane, the orbit centre is the plane's again. Not an
+        // edit: the choice of the model is the undo step (undoing it restores the camera).
+        if (newModel && !keepCameraForMacro_) {
+            const OrbitCamera cam = framedCamera(doc_->project().render.camera);
+            doc_->setDerived([&](Project& q) { q.render.camera = cam; });
+        }
+        if (newModel) keepCameraForMacro_ = false;
+    }
     update();
 }
 
@@ -256,6 +289,10 @@ void Viewport::paintGL() {
             pendingScene_.reset();
             hasScene_ = true;
             conesPending_[0] = conesPending_[1] = true;
+        }
+        if (meshPending_) {
+            renderer_->setMesh(macro_ ? macro_->macro.mesh : nullptr, macro_ ? macro_->macro.holeMask : Image{});
+            meshPending_ = false;
         }
         if (environmentPending_) {
             render::uploadEnvironment(*renderer_, environment_ ? &environment_->environment : nullptr);
@@ -478,12 +515,17 @@ void Viewport::frameModel() {
 }
 
 OrbitCamera Viewport::framedCamera(OrbitCamera cam) const {
+    const double viewAspect = double(std::max(1, width())) / std::max(1, height());
+    if (macro_) {  // the model's bounding sphere, orbited around its centre
+        render::frameSphere(cam, macro_->macro.centre, macro_->macro.radius, viewAspect);
+        return cam;
+    }
     cam.panX = cam.panY = 0.0;
+    cam.targetX = cam.targetY = cam.targetZ = 0.0;  // the plane's centre
     if (cam.elevation < 20.0) cam.elevation = 45.0;  // edge-on views show nothing of the relief
     // The nearest distance at which the model's box (the plane and the relief below it) lies
     // inside 90 % of the view both ways, for this widget's aspect ratio: bisection on the
     // distance, the projection of a fixed box shrinking as the camera backs away.
-    const double viewAspect = double(std::max(1, width())) / std::max(1, height());
     const double halfH = 0.5 * sceneAspect_, depth = doc_->project().render.depthScale;
     auto fits = [&](double distance) {
         OrbitCamera c = cam;

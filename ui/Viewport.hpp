@@ -24,6 +24,7 @@ class Document;
 class Scheduler;
 struct ConeResult;
 struct EnvironmentProduct;
+struct MacroProduct;
 
 class Viewport : public QOpenGLWidget {
     Q_OBJECT
@@ -54,13 +55,18 @@ public:
     QString overlayText() const;
     QString glRenderer() const { return glRenderer_; }
     // Whole model in view with a margin, for the widget's aspect ratio; elevations under 20°
-    // (edge-on) go back to 45°. One undo step.
+    // (edge-on) go back to 45°. One undo step. With a macrostructure (a mesh, a geometry image,
+    // the demo model) its bounding sphere is framed and orbited around (render::frameSphere).
     void frameModel();
+    // The macrostructure shown (null: the plane) and the mesh the renderer has (tests).
+    std::shared_ptr<const MacroProduct> shownMacro() const { return macro_; }
+    bool rendererHasMesh() const { return renderer_ && renderer_->hasMesh(); }
+    std::size_t rendererTriangles() const { return renderer_ ? renderer_->meshTriangles() : 0; }
     // Frames New and demo projects (no saved camera) once their scene is shown (the studio's
     // window turns it on; off for views built alone, as the tests' fixed cameras expect).
     void setFramesNewProjects(bool on) { framesNewProjects_ = on; }
     // The document's camera is the user's (restored unsaved work): a pending framing is dropped.
-    void keepCamera() { framePending_ = false; }
+    void keepCamera();
     // The complete picture read back (for tests and --grab); drives the progressive slices to
     // the end itself when needed.
     QImage grabRefined();
@@ -101,6 +107,11 @@ private:
     bool substituting_ = false;
     std::shared_ptr<const EnvironmentProduct> environment_;
     bool environmentPending_ = false;
+    // The macrostructure shown, to be given to the renderer on the next paint.
+    std::shared_ptr<const MacroProduct> macro_;
+    bool meshPending_ = false;
+    // A project's own camera (Open, restored work): the model it names is not framed when it lands.
+    bool keepCameraForMacro_ = false;
     bool hasScene_ = false;
     bool glOk_ = false;
     bool lightMode_ = false;

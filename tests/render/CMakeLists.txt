@@ -20,3 +20,7 @@ set_target_properties(tst_renderer PROPERTIES AUTOMOC ON)
 # Mipmapped lookups at every scale and adaptive linear steps (ALGORITHMS.md §3.7, §3.10).
 relievo_add_test(tst_filtering SOURCES tst_filtering.cpp LIBS relievo_headless)
 set_target_properties(tst_filtering PROPERTIES AUTOMOC ON)
+# Whole models through the renderer (ALGORITHMS.md §7): plane parity, mirrored uv, seams, holes,
+# and curved-model accuracy against the CPU displaced-surface reference.
+relievo_add_test(tst_models_render SOURCES tst_models_render.cpp LIBS relievo_headless)
+set_target_properties(tst_models_render PROPERTIES AUTOMOC ON)
