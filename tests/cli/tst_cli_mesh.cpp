@@ -12,6 +12,8 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QProcess>
+
+#include <limits>
 #include <QTemporaryDir>
 
 #include <algorithm>
@@ -186,6 +188,66 @@ private slots:
         checkRefusal(runCli({"mesh", "--geometry", geo, "--mesh", m_model + "/model.obj", "-o", "m.obj"}, dir), dir, "--geometry|--mesh", keep);
         checkRefusal(runCli({"mesh", "-o", "m.obj"}, dir), dir, "--geometry", keep);
         checkRefusal(runCli({"mesh", "--geometry", geo, "-o", "nofolder/m.obj"}, dir), dir, "nofolder", keep);
+    }
+
+    // Issue 11's bad inputs through `render`: each a message naming the file, nothing written.
+    void renderRefusesBadModels() {
+        const QString dir = freshDir("bad-render");
+        auto write = [&](const QString& name, const QByteArray& text) {
+            QFile f(dir + "/" + name);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(text);
+        };
+        auto floatImage = [&](const QString& name, int channels, float value) {
+            writeImage((dir + "/" + name).toStdString(), Image(32, 32, channels, value), {PixelFormat::Float, {}});
+        };
+        writeImage((dir + "/eight.png").toStdString(), Image(32, 32, 3, 0.5f), {PixelFormat::UInt8, {}});
+        floatImage("one.exr", 1, 0.5f);
+        floatImage("two.exr", 2, 0.5f);
+        floatImage("nan.exr", 3, std::numeric_limits<float>::quiet_NaN());
+        floatImage("good.exr", 3, 0.0f);
+        {
+            Image g(32, 32, 3);  // a valid plane of 32 x 32 positions
+            for (int y = 0; y < 32; ++y)
+                for (int x = 0; x < 32; ++x) g.at(x, y, 0) = float(x), g.at(x, y, 1) = float(-y);
+            writeImage((dir + "/good.exr").toStdString(), g, {PixelFormat::Float, {}});
+        }
+        writeImage((dir + "/depth16.png").toStdString(), Image(16, 16, 1, 0.5f), {PixelFormat::UInt8, {}});
+        writeImage((dir + "/depth32.png").toStdString(), Image(32, 32, 1, 0.5f), {PixelFormat::UInt8, {}});
+        write("nouv.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+        write("empty.obj", "# nothing\nv 0 0 0\n");
+        write("nobuffer.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "missing.bin", "byteLength": 96}],
+            "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 24}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+                          {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}}]}],
+            "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})");
+        write("two.mtl", "newmtl a\nmap_Kd a.png\nnewmtl b\nmap_Kd b.png\n");
+        write("twotex.obj", "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                            "usemtl a\nf 1/1 2/2 3/3\nusemtl b\nf 2/2 4/4 3/3\n");
+        const QStringList keep = QDir(dir).entryList(QDir::Files);
+        auto render = [&](const QStringList& model, const QString& depth = "depth32.png") {
+            return runCli(QStringList{"render"} + model + QStringList{"--depth", depth, "--size", "32x32", "-o", "out.png",
+                                                                     "--hits", "hits.exr"},
+                          dir);
+        };
+        checkRefusal(render({"--geometry", "eight.png"}), dir, "eight.png", keep);
+        checkRefusal(render({"--geometry", "eight.png"}), dir, "float", keep);
+        checkRefusal(render({"--geometry", "one.exr"}), dir, "one.exr", keep);
+        checkRefusal(render({"--geometry", "two.exr"}), dir, "two.exr", keep);
+        checkRefusal(render({"--geometry", "nan.exr"}), dir, "nan.exr", keep);
+        checkRefusal(render({"--geometry", "good.exr"}, "depth16.png"), dir, "good.exr", keep);
+        checkRefusal(render({"--geometry", "good.exr"}, "depth16.png"), dir, "16 × 16", keep);
+        checkRefusal(render({"--mesh", "nouv.obj"}), dir, "nouv.obj", keep);
+        checkRefusal(render({"--mesh", "empty.obj"}), dir, "empty.obj", keep);
+        checkRefusal(render({"--mesh", "nobuffer.gltf"}), dir, "nobuffer.gltf", keep);
+        checkRefusal(render({"--mesh", "twotex.obj"}), dir, "twotex.obj", keep);
+        checkRefusal(render({"--mesh", "twotex.obj"}), dir, "texture", keep);
+        checkRefusal(render({"--geometry", "good.exr", "--mesh", "nouv.obj"}), dir, "one of", keep);
+        // And the good geometry image renders, with the mesh channels in the hits.
+        checkSuccess(render({"--geometry", "good.exr", "--triangle-size", "4"}));
+        const ImageInfo hits = probeImage((dir + "/hits.exr").toStdString());
+        QCOMPARE(hits.channels, 11);
     }
 };
 
