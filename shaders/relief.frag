@@ -123,7 +123,7 @@ void main() {
     float wire = 0.0;
     if (u_display == DISPLAY_WIREFRAME && u_pass == PASS_COLOR) {
         vec3 b = barycentricsOf(v_world);
-        vec3 a = smoothstep(vec3(0.0), 1.5 * fwidth(b), b);
+        vec3 a = smoothstep(vec3(0.0), 0.9 * fwidth(b), b);  // lines about a pixel wide
         wire = 1.0 - min(a.x, min(a.y, a.z));
     }
     setTangentFrame();
@@ -190,7 +190,7 @@ void main() {
         if (u_display == DISPLAY_ALBEDO) shown = albedo;
         else if (u_display == DISPLAY_NORMALS) shown = n * 0.5 + 0.5;  // tangent space (the mesostructure's)
         else if (u_display == DISPLAY_DEPTH) shown = vec3(1.0 - t);
-        else if (u_display == DISPLAY_WIREFRAME) shown = mix(albedo, vec3(1.0, 0.55, 0.1), wire);
+        else if (u_display == DISPLAY_WIREFRAME) shown = mix(albedo, vec3(1.0, 0.55, 0.1), 0.85 * wire);
         else if (u_display == DISPLAY_TANGENT_FRAME) shown = g_T * 0.5 + 0.5;  // world space
         else if (u_display == DISPLAY_HOLE_MASK) {
             bool seen = !u_hasColor || footprintTexture(u_color, uv).a >= 0.5;

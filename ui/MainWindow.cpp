@@ -329,6 +329,10 @@ void MainWindow::buildMenus() {
     file->addSeparator();
     file->addAction(tr("Open &Depth Map…"), this, [this] { modelPanel_->chooseDepth(); });
     file->addAction(tr("Open &Colour Map…"), this, [this] { modelPanel_->chooseColor(); });
+    file->addAction(tr("Open &Geometry Image…"), this, [this] { modelPanel_->chooseGeometry(); });
+    file->addAction(tr("Open &Mesh…"), this, [this] { modelPanel_->chooseMesh(); });
+    QAction* demoModel = named(file->addAction(tr("Open Demo &Model"), this, &MainWindow::openDemoModel), "actionOpenDemoModel");
+    demoModel->setToolTip(tr("The built-in curved wall with an arch: geometry, depth and colour procedural"));
     file->addSeparator();
     named(file->addAction(tr("&Save"), QKeySequence(Qt::CTRL | Qt::Key_S), this, &MainWindow::save), "actionSave");
     named(file->addAction(tr("Save &As…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this, &MainWindow::saveAs), "actionSaveAs");
@@ -420,6 +424,18 @@ bool MainWindow::openProject(const QString& path) {
     return true;
 }
 
+void MainWindow::openDemoModel() {
+    // One undo step on the current project (its lighting and method stay). The demo model is
+    // 4.2 world units wide: a depth scale of 0.02 makes its bricks 8 cm deep. The view frames
+    // it when its mesh lands (Viewport).
+    doc_->edit(tr("Open demo model"), [](Project& p) {
+        p.model = ModelInputs{};
+        p.model.demo = false;
+        p.model.demoModel = true;
+        p.render.depthScale = 0.02;
+    });
+}
+
 void MainWindow::openImage(const QString& path) { modelPanel_->setFiles(path, QString()); }
 
 bool MainWindow::locateMissingInputs(Project& project, const QString& describedAs, bool& relocated) {
@@ -437,6 +453,8 @@ bool MainWindow::locateMissingInputs(Project& project, const QString& describedA
         else if (m.role == "cone") project.model.conePath = abs;
         else if (m.role == "probe") project.probe.probePath = abs;
         else if (m.role == "light set") project.probe.lightSetPath = abs;
+        else if (m.role == "geometry") project.model.geometryPath = abs;
+        else if (m.role == "mesh") project.model.meshPath = abs;
         else project.model.reliefPath = abs;
         relocated = true;
     }

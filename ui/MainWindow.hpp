@@ -39,6 +39,8 @@ public:
     void openImage(const QString& path);
     bool saveProjectAs(const QString& path);
     void newProject();
+    // File → Open Demo Model: the built-in curved wall with its procedural maps (one undo step).
+    void openDemoModel();
     // Every product the project asks for is shown (or failed) and no job runs.
     bool modelReady() const;
     // Batch mode (--grab): no modal dialog ever; errors go to stderr; a moved input is an error.

@@ -370,6 +370,7 @@ void Scheduler::requestModel(const QString& text, const std::function<void(Proje
     failedRequest_.reset();
     Project candidate = doc_->project();
     if (requested_) candidate.model = *requested_;  // build on the load in flight
+    const ModelInputs base = candidate.model;
     change(candidate);
     if (requested_ && candidate.model == *requested_) return;  // that is being loaded already
     cancelRequest();                                            // superseded
@@ -378,7 +379,21 @@ void Scheduler::requestModel(const QString& text, const std::function<void(Proje
         return;
     }
     const ModelInputs inputs = candidate.model;
-    auto commit = [this, text, inputs] { doc_->edit(text, [&](Project& p) { p.model = inputs; }); };
+    auto commit = [this, text, inputs, base] {
+        doc_->edit(text, [&](Project& p) {
+            ModelInputs next = inputs;
+            // The macrostructure is not part of the load: an edit of it made meanwhile stays,
+            // unless this request changes it itself.
+            if (inputs.geometryPath == base.geometryPath && inputs.meshPath == base.meshPath &&
+                inputs.demoModel == base.demoModel && !p.model.demoModel) {
+                next.geometryPath = p.model.geometryPath;
+                next.meshPath = p.model.meshPath;
+            }
+            if (inputs.triangleSize == base.triangleSize) next.triangleSize = p.model.triangleSize;
+            if (inputs.adaptiveError == base.adaptiveError) next.adaptiveError = p.model.adaptiveError;
+            p.model = next;
+        });
+    };
     const scene::ModelKey key = scene::modelKey(candidate);
     if (model_.held && model_.held->key == key) {  // already loaded (the document moved away from it)
         cancel(model_);                             // a load of the key being left must not land

@@ -13,6 +13,7 @@
 #include "core/image/ImageIO.hpp"
 #include "core/image/NormalMap.hpp"
 #include "core/io/OutputSet.hpp"
+#include "core/project/Parameters.hpp"
 #include "core/project/Project.hpp"
 #include "core/scene/Scene.hpp"
 #include "render/Camera.hpp"
@@ -53,6 +54,7 @@ struct RenderArgs {
     std::string shadows = "on";
     float exposure = 0.0f;
     std::string toneMap = "clamp";
+    std::string display = "shaded";
     std::string size = "800x800";
     std::string output, hits;
     std::string project;
@@ -116,6 +118,9 @@ RenderSettings settingsFrom(const RenderArgs& a) {
     else if (a.toneMap == "reinhard") s.toneMap = ToneMap::Reinhard;
     else if (a.toneMap == "aces") s.toneMap = ToneMap::Aces;
     else throw Error("--tonemap: expected clamp, reinhard or aces, got '" + a.toneMap + "'");
+    const auto display = parseDisplay(a.display);
+    if (!display) throw Error("--display: expected " + displayTable().list() + ", got '" + a.display + "'");
+    s.display = *display;
     return s;
 }
 
@@ -400,6 +405,7 @@ void addRenderCommand(CLI::App& app, Commands& commands) {
     render->add_option("--shadows", r->shadows, "Self-shadows: on or off")->capture_default_str();
     render->add_option("--exposure", r->exposure, "Exposure in EV (PNG output)")->capture_default_str();
     render->add_option("--tonemap", r->toneMap, "Tone curve for PNG: clamp, reinhard or aces")->capture_default_str();
+    render->add_option("--display", r->display, "What to show: " + displayTable().list())->capture_default_str();
     render->add_flag("--tiling", r->inputs.tiling, "Tiling texture: wrap, no silhouettes");
     render->add_option("--size", r->size, "Image size WxH")->capture_default_str();
     render->add_option("-o,--output", r->output, "Output: .png (tone-mapped sRGB) or .exr (linear radiance, RGBA)")->required();
