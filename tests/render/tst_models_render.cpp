@@ -10,6 +10,7 @@
 #include "core/geometry/MeshExport.hpp"
 #include "core/geometry/MeshImport.hpp"
 #include "core/geometry/Tangents.hpp"
+#include "core/lighting/LightSet.hpp"
 #include "render/Camera.hpp"
 
 #include <QTemporaryDir>
@@ -334,6 +335,69 @@ private slots:
         QVERIFY(covered > 10000);
         QCOMPARE(entryInHole, 0);
         QCOMPARE(hitInHole, 0);
+        gl->renderer().setMesh(nullptr);
+    }
+
+    // A model's triangles may cover one another: the progressive picture (a depth pre-pass,
+    // then light batches added over it) equals the one-pass frame, which depth-tests. Two
+    // parallel layers, the far one larger, under 24 lights (some below the world horizon but
+    // above the tilted layers' tangent planes).
+    void layeredMeshProgressiveEqualsOnePass() {
+        const int w = 64, h = 64;
+        gl->setDepth(wavy(w, h), 0.05, false);
+        Mesh m;
+        const float tilt = 0.5f;  // both layers lean toward -x: their normal is (sin, 0, cos)
+        for (int layer = 0; layer < 2; ++layer) {
+            const float half = layer == 0 ? 0.3f : 0.6f, z = layer == 0 ? 0.0f : -0.4f;
+            const std::uint32_t base = std::uint32_t(m.positions.size());
+            for (int row = 0; row < 2; ++row)
+                for (int c = 0; c < 2; ++c) {
+                    const float x = c ? half : -half, y = row ? half : -half;
+                    m.positions.push_back({x * std::cos(tilt), y, z - x * std::sin(tilt)});
+                    m.uvs.push_back({float(c), float(row)});
+                }
+            m.indices.insert(m.indices.end(), {base, base + 1, base + 3, base, base + 3, base + 2});
+        }
+        computeTangentFrames(m, 1.0);
+        gl->renderer().setMesh(std::make_shared<const Mesh>(m));
+        LightSet lights;
+        for (int i = 0; i < 24; ++i) {
+            const double az = 2 * pi * i / 24, el = (i % 4 - 0.5) * 0.35;  // elevations −10° … +60°
+            lights.lights.push_back({{std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)}, {0.2, 0.2, 0.2}});
+        }
+        gl->renderer().setLightSet(lights);
+        render::RenderSettings s;
+        s.method = Method::Relief;
+        s.depthScale = 0.05;
+        s.lighting = LightingMode::LightSet;
+        s.camera.azimuth = -60;
+        s.camera.elevation = 55;
+        s.camera.distance = 2.0;
+        const int size = 160;
+        render::OffscreenTarget target(gl->renderer());
+        target.resize(size, size);
+        gl->renderer().render(s, target.framebuffer(), size, size);
+        const Image once = gl->renderer().readDisplay(target.framebuffer());
+        const Image radiance = gl->renderer().readRadiance();
+        int covered = 0;
+        for (int y = 0; y < size; ++y)
+            for (int x = 0; x < size; ++x) covered += radiance.at(x, y, 3) > 0.5f ? 1 : 0;
+        gl->renderer().restartProgressive();
+        render::Renderer::ProgressiveOptions options;
+        options.budgetMilliseconds = 5.0;  // many chunks and batches
+        render::Renderer::ProgressiveStatus st;
+        for (int i = 0; i < 2000 && !st.complete; ++i)
+            st = gl->renderer().renderProgressive(s, target.framebuffer(), render::Renderer::Rect{0, 0, size, size}, options);
+        QVERIFY(st.complete);
+        const Image progressive = gl->renderer().readDisplay(target.framebuffer());
+        int differ = 0;
+        for (std::size_t i = 0; i < once.pixels.size(); ++i)
+            if (std::abs(once.pixels[i] - progressive.pixels[i]) > 3.0f / 255.0f) ++differ;
+        qInfo("%d of %zu values differ by more than 3/255 (%d of %d pixels covered)", differ, once.pixels.size(), covered,
+              size * size);
+        QVERIFY(covered > size * size / 4);
+        QCOMPARE(differ, 0);
+        gl->renderer().setLightSet({});
         gl->renderer().setMesh(nullptr);
     }
 

@@ -44,3 +44,10 @@ set_target_properties(tst_progressive PROPERTIES AUTOMOC ON)
 target_compile_definitions(tst_progressive PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
 add_dependencies(tst_progressive relievo-cli)
 set_tests_properties(tst_progressive PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 600 RUN_SERIAL TRUE)
+# Whole models (issue 11): the macrostructure product, the Model panel's Macrostructure group,
+# Open Demo Model, framing, a reopened mesh project == relievo-cli render --project.
+relievo_add_test(tst_models SOURCES tst_models.cpp LIBS relievo_ui)
+set_target_properties(tst_models PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_models PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
+add_dependencies(tst_models relievo-cli)
+set_tests_properties(tst_models PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 600 RUN_SERIAL TRUE)
