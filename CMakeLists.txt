@@ -37,6 +37,17 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Debian's OpenImageIO CMake package names an OpenCV include folder that is not installed;
 # pkg-config describes the same library without it.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Light-probe building (issue 12): HDR merge and response recovery (photo), feature matching
+# for two-view alignment (features2d, calib3d).
+# Debian's per-module packages (libopencv-photo-dev ...) ship neither a CMake package nor a
+# pkg-config file (libopencv-dev does, with every module): an imported target of our own.
+find_path(RELIEVO_OPENCV_INCLUDE opencv2/photo.hpp PATH_SUFFIXES opencv4 REQUIRED)
+add_library(relievo_opencv INTERFACE)
+target_include_directories(relievo_opencv SYSTEM INTERFACE ${RELIEVO_OPENCV_INCLUDE})
+foreach(module core imgproc photo features2d calib3d flann)
+  find_library(RELIEVO_OPENCV_${module} opencv_${module} REQUIRED)
+  target_link_libraries(relievo_opencv INTERFACE ${RELIEVO_OPENCV_${module}})
+endforeach()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_package(Qt6 REQUIRED COMPONENTS Core Gui Test Widgets OpenGLWidgets Concurrent Svg)
 

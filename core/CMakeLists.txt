@@ -19,3 +19,5 @@ target_link_libraries(relievo_core PRIVATE assimp::assimp meshoptimizer::meshopt
 target_sources(relievo_core PRIVATE geometry/GeometryImage.cpp geometry/Tangents.cpp)
 target_sources(relievo_core PRIVATE geometry/DemoModel.cpp)
 target_sources(relievo_core PRIVATE geometry/DisplacedSurface.cpp)
+# Light-probe building (issue 12): OpenCV's photo, features2d and calib3d modules.
+target_link_libraries(relievo_core PRIVATE relievo_opencv)

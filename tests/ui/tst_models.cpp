@@ -24,6 +24,7 @@
 #include <QStandardPaths>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
+#include <QToolButton>
 #include <QtTest>
 
 #include <cmath>
@@ -157,14 +158,11 @@ private slots:
         QVERIFY2(macroLabel().contains("triangles"), qPrintable(macroLabel()));
         // Framed on the mesh (it is another model than the demo model's grid).
         QCOMPARE(w->document()->project().render.camera.targetX, w->viewport()->shownMacro()->macro.centre.x);
-        {
-            Project p = w->document()->project();
-            w->document()->edit("view", [](Project& q) {
-                q.render.camera.azimuth = -80.0;
-                q.render.camera.elevation = 20.0;
-                q.render.method = Method::Relief;
-            });
-        }
+        w->document()->edit("view", [](Project& q) {
+            q.render.camera.azimuth = -80.0;
+            q.render.camera.elevation = 20.0;
+            q.render.method = Method::Relief;
+        });
         const QString file = tmp.filePath("mesh.relievo");
         QVERIFY(w->saveProjectAs(file));
 
@@ -178,6 +176,15 @@ private slots:
         const QImage view = w->viewport()->grabRefined();
         QVERIFY(!view.isNull());
         QVERIFY(w->viewport()->refined());
+        if (qEnvironmentVariableIsSet("RELIEVO_MODELS_KEEP")) view.save(qEnvironmentVariable("RELIEVO_MODELS_KEEP"));
+        {  // the wall is in the picture, not only the background
+            const QImage v = view.convertToFormat(QImage::Format_RGB32);
+            const QRgb corner = v.pixel(0, 0);
+            qint64 other = 0;
+            for (int y = 0; y < v.height(); ++y)
+                for (int x = 0; x < v.width(); ++x) other += v.pixel(x, y) != corner;
+            QVERIFY2(other > qint64(v.width()) * v.height() / 10, qPrintable(QString("%1 pixels of the model").arg(other)));
+        }
 
         const QString out = tmp.filePath("mesh.png");
         QProcess cli;

@@ -212,6 +212,14 @@ private slots:
                                    [=](Project& p) { p.probe.probePath = path("probe2.exr"); },
                                    {}};
         cases[Param::DemoSky].base = [](Project& p) { p.probe.demoSky = false; };
+        // The grid's settings matter only with a model that has a grid: the demo model.
+        auto demoModel = [](Project& p) {
+            p.model = ModelInputs{};
+            p.model.demo = false;
+            p.model.demoModel = true;
+        };
+        cases[Param::TriangleSize].base = demoModel;
+        cases[Param::AdaptiveError].base = demoModel;
         cases[Param::LightSetPath].perturb = [=](Project& p) { p.probe.lightSetPath = path("lights.json"); };
 
         for (const Parameter& prm : parameters()) {
@@ -249,6 +257,7 @@ private slots:
             std::vector<JobKind> expected;
             const Products inv = prm.invalidates;
             if (inv.has(Product::Model)) expected.push_back(JobKind::Model);
+            if (inv.has(Product::Macro)) expected.push_back(JobKind::Macro);  // started beside the model
             if (inv.has(Product::Normals)) expected.push_back(JobKind::Normals);
             if (inv.has(Product::Cones)) {
                 const std::vector<JobKind> cones = c.cones.empty() ? std::vector{JobKind::RelaxedCones, JobKind::ConservativeCones} : c.cones;
