@@ -35,6 +35,7 @@ void MeshBuffers::upload(const GlContext& c, const GlVertexArray& vao, const Mes
     normals_ = makeBuffer(c, mesh.normals);
     tangents_ = makeBuffer(c, mesh.tangents);
     scales_ = makeBuffer(c, mesh.uvToWorld);
+    curvatures_ = makeBuffer(c, mesh.curvatures.size() == n ? mesh.curvatures : std::vector<glm::vec3>(n, glm::vec3(0.0f)));
     indices_ = makeBuffer(c, mesh.indices);
     indexCount_ = GLsizei(mesh.indices.size());
     const auto& gl = c.gl;
@@ -50,11 +51,12 @@ void MeshBuffers::upload(const GlContext& c, const GlVertexArray& vao, const Mes
     attribute(NormalAttribute, normals_, 3, GLsizei(sizeof(glm::vec3)));
     attribute(TangentAttribute, tangents_, 4, GLsizei(sizeof(glm::vec4)));
     attribute(ScaleAttribute, scales_, 1, GLsizei(sizeof(float)));
+    attribute(CurvatureAttribute, curvatures_, 3, GLsizei(sizeof(glm::vec3)));
     gl.VertexArrayElementBuffer(v, indices_.get());
 }
 
 void MeshBuffers::release() {
-    for (GlBuffer* b : {&positions_, &uvs_, &normals_, &tangents_, &scales_, &indices_}) b->reset();
+    for (GlBuffer* b : {&positions_, &uvs_, &normals_, &tangents_, &scales_, &curvatures_, &indices_}) b->reset();
     indexCount_ = 0;
 }
 

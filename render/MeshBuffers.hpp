@@ -12,11 +12,14 @@
 namespace relievo::render {
 
 // Vertex attribute locations of mesh.vert.
-enum MeshAttribute : GLuint { PositionAttribute = 0, UvAttribute = 1, NormalAttribute = 2, TangentAttribute = 3, ScaleAttribute = 4 };
+enum MeshAttribute : GLuint {
+    PositionAttribute = 0, UvAttribute = 1, NormalAttribute = 2, TangentAttribute = 3, ScaleAttribute = 4, CurvatureAttribute = 5
+};
 
 class MeshBuffers {
 public:
-    // Uploads `mesh` (normals, tangents and uvToWorld must be filled: computeTangentFrames) and
+    // Uploads `mesh` (normals, tangents and uvToWorld must be filled: computeTangentFrames;
+    // curvatures may be empty: flat) and
     // points `vao` at it. Throws Error for a mesh without frames or with more indices than GL
     // draws in one call.
     void upload(const GlContext& context, const GlVertexArray& vao, const Mesh& mesh);
@@ -27,7 +30,7 @@ public:
     void draw(const GladGLContext& gl) const;
 
 private:
-    GlBuffer positions_, uvs_, normals_, tangents_, scales_, indices_;
+    GlBuffer positions_, uvs_, normals_, tangents_, scales_, curvatures_, indices_;
     GLsizei indexCount_ = 0;
 };
 

@@ -6,12 +6,14 @@ layout(location = 1) in vec2 a_uv;
 layout(location = 2) in vec3 a_normal;
 layout(location = 3) in vec4 a_tangent;  // w = handedness
 layout(location = 4) in float a_uvToWorld;
+layout(location = 5) in vec3 a_curvature;  // shape operator (K_tt, K_tb, K_bb), 1 / world units
 
 out vec2 v_uv;
 out vec3 v_world;
 out vec3 v_normal;
 out vec4 v_tangent;
 out float v_uvToWorld;
+out vec3 v_curvature;
 
 void main() {
     v_uv = a_uv;
@@ -19,5 +21,6 @@ void main() {
     v_normal = a_normal;
     v_tangent = a_tangent;
     v_uvToWorld = a_uvToWorld;
+    v_curvature = a_curvature;
     gl_Position = u_viewProj * vec4(a_position, 1.0);
 }

@@ -6,6 +6,7 @@ in vec3 v_world;
 in vec3 v_normal;
 in vec4 v_tangent;
 in float v_uvToWorld;
+in vec3 v_curvature;
 
 layout(location = 0) out vec4 o_color;  // linear radiance, alpha = coverage
 layout(location = 1) out vec4 o_ray;    // entry.uv, step.uv
@@ -135,6 +136,19 @@ void main() {
     // The uv advance per unit depth. World units per u unit (v_uvToWorld) cancel: the relief is
     // s·σ deep and σ wide per u unit (ALGORITHMS.md §7), so this is the plane's formula.
     vec2 stepUV = vec2(V.x, V.y / u_aspect) * (u_depthScale / cosV);
+#if METHOD_SEARCHES
+    {
+        // The ray bends with the surface (ALGORITHMS.md §7, "Curved rays"): X is its horizontal
+        // travel per unit t in world units, D = s·σ the relief's depth; with the shape operator K
+        // the surface falls ½·XᵀKX·t² below the tangent plane, and the normals spread by D·t·K.
+        mat2 K = mat2(v_curvature.x, v_curvature.y, v_curvature.y, v_curvature.z);
+        float D = u_depthScale * v_uvToWorld;
+        vec2 X = V.xy * (D / cosV);
+        vec2 KX = K * X;
+        g_rayCurveUV = u_depthScale * vec2(KX.x, KX.y / u_aspect);
+        g_rayBend = D > 0.0 ? 0.5 * dot(X, KX) / D : 0.0;
+    }
+#endif
 
     float t = 0.0;
 #if METHOD == METHOD_PARALLAX
@@ -159,7 +173,9 @@ void main() {
 #elif METHOD_SEARCHES
     t = searchRay(entry, stepUV);
 #endif
-    vec2 uv = entry + t * stepUV;
+    vec2 uv = rayUV(entry, stepUV, t);
+    g_rayCurveUV = vec2(0.0);  // shadow rays are straight (ALGORITHMS.md §7)
+    g_rayBend = 0.0;
     // Silhouettes: the relief leaves the maps (non-tiling) or lands on a geometry image's hole.
     bool inside = (u_tiling || (all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0))))) && surfaceAt(uv);
 

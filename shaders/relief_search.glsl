@@ -61,8 +61,17 @@ int linearStepsFor(vec2 stepUV) {
     return max(1, int(mix(float(u_grazingLinearSteps), float(u_linearSteps), cosTheta) + 0.5));
 }
 
+// Curved rays (ALGORITHMS.md §7): on a curved macrostructure the view ray, straight in the
+// entry point's tangent frame, meets the relief volume at uv = entry + t·Δ + t²·g_rayCurveUV and
+// at relief depth t − t²·g_rayBend, to second order in the curvature. Zero (the plane, shadow
+// rays): the straight ray of §3.1 exactly.
+vec2 g_rayCurveUV = vec2(0.0);
+float g_rayBend = 0.0;
+
+vec2 rayUV(vec2 entry, vec2 stepUV, float t) { return entry + t * stepUV + (t * t) * g_rayCurveUV; }
+
 // f <= 0: the point is inside the solid.
-float gapAt(vec2 entry, vec2 stepUV, float t) { return depthAt(entry + t * stepUV) - t; }
+float gapAt(vec2 entry, vec2 stepUV, float t) { return depthAt(rayUV(entry, stepUV, t)) - (t - (t * t) * g_rayBend); }
 
 // Samples t = i/N, i = 0..N; the first inside is tInside, the sample before it tAbove.
 void linearSearch(vec2 entry, vec2 stepUV, int steps, out float tAbove, out float tInside) {
@@ -116,7 +125,7 @@ void coneSteps(vec2 entry, vec2 stepUV, int fallback, out float tAbove, out floa
     for (int i = 0; i < u_coneSteps; ++i) {
         float h = gapAt(entry, stepUV, t);
         if (h <= 0.0) { inside = true; break; }
-        float c = texture(u_cone, entry + t * stepUV).r;
+        float c = texture(u_cone, rayUV(entry, stepUV, t)).r;
         ++g_fetches;
         float dt = rho + c > 0.0 ? c * h / (rho + c) : h;
         prev = t;

@@ -25,6 +25,11 @@ struct Mesh {
     // World units per uv unit at each vertex (docs/ALGORITHMS.md §7 states the rule): the
     // depth scale s of the plane (in plane widths = uv units) becomes s · uvToWorld here.
     std::vector<float> uvToWorld;
+    // The surface's curvature at each vertex (docs/ALGORITHMS.md §7, "Curved rays"): the shape
+    // operator K in the vertex's (tangent, bitangent) frame, dN = K·dP for the outward normal,
+    // stored as (K_tt, K_tb, K_bb) in 1 / world units (1/R along the curve of a cylinder of
+    // radius R). Filled by computeTangentFrames(); empty reads as flat.
+    std::vector<glm::vec3> curvatures;
     std::vector<std::uint32_t> indices;  // three per triangle
 
     std::size_t vertexCount() const { return positions.size(); }

@@ -48,6 +48,7 @@ Mesh compact(const Mesh& in, const std::vector<std::uint32_t>& indices) {
     const bool normals = in.normals.size() == in.vertexCount();
     const bool tangents = in.tangents.size() == in.vertexCount();
     const bool scale = in.uvToWorld.size() == in.vertexCount();
+    const bool curvatures = in.curvatures.size() == in.vertexCount();
     out.indices.reserve(indices.size());
     for (std::uint32_t i : indices) {
         if (remap[i] == std::numeric_limits<std::uint32_t>::max()) {
@@ -57,6 +58,7 @@ Mesh compact(const Mesh& in, const std::vector<std::uint32_t>& indices) {
             if (normals) out.normals.push_back(in.normals[i]);
             if (tangents) out.tangents.push_back(in.tangents[i]);
             if (scale) out.uvToWorld.push_back(in.uvToWorld[i]);
+            if (curvatures) out.curvatures.push_back(in.curvatures[i]);
         }
         out.indices.push_back(remap[i]);
     }

@@ -118,6 +118,40 @@ void computeTangentFrames(Mesh& mesh, double uvAspect) {
             mesh.uvToWorld[v] = a.worldArea > 0.0f ? a.scaleArea / a.worldArea : meanScale;
         }
     });
+
+    // 4. Curvature: the shape operator in each corner's frame, area-weighted.
+    std::vector<glm::dvec4> curv(n, glm::dvec4(0.0));  // K_tt, K_tb, K_bb, Σ area
+    for (std::size_t t = 0; t < triangles; ++t) {
+        const std::uint32_t v[3] = {idx[3 * t], idx[3 * t + 1], idx[3 * t + 2]};
+        const glm::dvec3 p0(mesh.positions[v[0]]), n0(mesh.normals[v[0]]);
+        const glm::dvec3 e1 = glm::dvec3(mesh.positions[v[1]]) - p0, e2 = glm::dvec3(mesh.positions[v[2]]) - p0;
+        const glm::dvec3 f1 = glm::dvec3(mesh.normals[v[1]]) - n0, f2 = glm::dvec3(mesh.normals[v[2]]) - n0;
+        const glm::dvec2 q0(mesh.uvs[v[0]]);
+        const glm::dvec2 d1 = glm::dvec2(mesh.uvs[v[1]]) - q0, d2 = glm::dvec2(mesh.uvs[v[2]]) - q0;
+        const double det = d1.x * d2.y - d2.x * d1.y;
+        const double area = 0.5 * glm::length(glm::cross(e1, e2));
+        if (!(area > 0.0) || !std::isfinite(area) || !(std::fabs(det) > 1e-7 * glm::length(d1) * glm::length(d2)))
+            continue;
+        const glm::dvec3 pu = (e1 * d2.y - e2 * d1.y) / det, pv = (e2 * d1.x - e1 * d2.x) / det;  // ∂P/∂u, ∂P/∂v
+        const glm::dvec3 nu = (f1 * d2.y - f2 * d1.y) / det, nv = (f2 * d1.x - f1 * d2.x) / det;  // ∂N/∂u, ∂N/∂v
+        for (std::uint32_t c : v) {
+            const glm::dvec3 tc(glm::vec3(mesh.tangents[c])), nc(mesh.normals[c]);
+            const glm::dvec3 bc = double(mesh.tangents[c].w) * glm::cross(nc, tc);
+            // A: ∂P/∂(u, v) in (t, b); B: ∂N/∂(u, v) in (t, b); K = B·A⁻¹.
+            const double a00 = glm::dot(tc, pu), a01 = glm::dot(tc, pv), a10 = glm::dot(bc, pu), a11 = glm::dot(bc, pv);
+            const double b00 = glm::dot(tc, nu), b01 = glm::dot(tc, nv), b10 = glm::dot(bc, nu), b11 = glm::dot(bc, nv);
+            const double ad = a00 * a11 - a01 * a10;
+            if (!(std::fabs(ad) > 1e-12 * (std::fabs(a00 * a11) + std::fabs(a01 * a10))) || !std::isfinite(ad)) continue;
+            const double i00 = a11 / ad, i01 = -a01 / ad, i10 = -a10 / ad, i11 = a00 / ad;
+            const double k00 = b00 * i00 + b01 * i10, k01 = b00 * i01 + b01 * i11;
+            const double k10 = b10 * i00 + b11 * i10, k11 = b10 * i01 + b11 * i11;
+            if (!std::isfinite(k00 + k01 + k10 + k11)) continue;
+            curv[c] += glm::dvec4(k00 * area, 0.5 * (k01 + k10) * area, k11 * area, area);
+        }
+    }
+    mesh.curvatures.assign(n, glm::vec3(0.0f));
+    for (std::size_t v = 0; v < n; ++v)
+        if (curv[v].w > 0.0) mesh.curvatures[v] = glm::vec3(glm::dvec3(curv[v]) / curv[v].w);
 }
 
 Mesh planeMesh(double aspect) {
@@ -128,6 +162,7 @@ Mesh planeMesh(double aspect) {
     m.normals.assign(4, glm::vec3(0, 0, 1));
     m.tangents.assign(4, glm::vec4(1, 0, 0, 1));
     m.uvToWorld.assign(4, 1.0f);
+    m.curvatures.assign(4, glm::vec3(0.0f));
     m.indices = {0, 1, 2, 0, 2, 3};
     return m;
 }

@@ -19,6 +19,9 @@ namespace relievo {
 //   triangles weighted by world area (vertices with none: the mesh's area-weighted mean, or 1).
 //   uvAspect is the maps' height / width: the relief assumes world per v unit = uvAspect × world
 //   per u unit, as on the plane (x = u − 0.5, y = (v − 0.5) · aspect), where the scale is 1.
+// - curvatures: per triangle the normal's derivatives along u and v (from the vertex normals)
+//   and the position's; at each corner K = [t b]ᵀ·∂N/∂(u,v) · ([t b]ᵀ·∂P/∂(u,v))⁻¹ in that
+//   vertex's frame, symmetrised, averaged over the incident triangles weighted by world area.
 // Indices must be in range (Error otherwise).
 void computeTangentFrames(Mesh& mesh, double uvAspect = 1.0);
 

@@ -404,65 +404,76 @@ private slots:
     // Acceptance: on a curved model, at EL 45, the renderer's hits agree within 1.5 texels on
     // ≥ 99% of covered pixels with rays traced on the CPU (double precision) against the
     // displaced surface of the same mesh: the relief along the interpolated normals,
-    // s·σ·depth deep (DisplacedSurface, 2 × 2 samples per texel).
+    // s·σ·depth deep (DisplacedSurface, 2 × 2 samples per texel). With the curved rays of
+    // ALGORITHMS.md §7 this holds up to the default depth scale; the straight tangent-frame ray
+    // (the mesh without curvatures) is measured beside it and must not do better.
+    void curvedModelAgreesWithTheDisplacedSurface_data() {
+        QTest::addColumn<double>("depthScale");
+        QTest::newRow("s = 0.02") << 0.02;
+        QTest::newRow("s = 0.075 (default)") << 0.075;
+    }
     void curvedModelAgreesWithTheDisplacedSurface() {
+        QFETCH(double, depthScale);
         const DemoModel demo = makeDemoModel(352, 128);
         const GeometryImage g = geometryFromImage(demo.geometry, "demo model");
         Mesh mesh = buildGridMesh(g, 4);
         computeTangentFrames(mesh, g.aspect());
-        // 0.01 of the wall's 4.2 world units per u: 4 cm of relief on a radius of 2 (D/R = 0.021).
-        // The tangent-frame ray is straight where the wall curves: the agreement falls as D/R
-        // grows (ALGORITHMS.md §7 gives the measured figures).
-        const double depthScale = 0.01;
+        Mesh straight = mesh;
+        straight.curvatures.clear();
         const DisplacedSurface reference(mesh, demo.depth, depthScale, 2, false);
         Image mask(g.width, g.height, 1);
         for (std::size_t i = 0; i < g.valid.size(); ++i) mask.pixels[i] = g.valid[i] ? 1.0f : 0.0f;
         gl->setDepth(demo.depth, depthScale, false);
-        gl->renderer().setMesh(std::make_shared<const Mesh>(mesh), mask);
 
         const int W = 320, H = 200;
         for (Method method : {Method::Relief, Method::Interval}) {
-            render::RenderSettings s;
-            s.method = method;
-            s.depthScale = depthScale;
-            s.camera.azimuth = -90;
-            s.camera.elevation = 45;
-            s.filtering = false;
-            render::frameSphere(s.camera, {0.0, 0.76, 1.5}, 1.0, double(W) / H);
-            const Frame f = gl->render(s, W, H);
-            const render::CameraMatrices cm = render::cameraMatrices(s.camera, double(W) / H);
-            const glm::dmat4 inv = glm::inverse(cm.projection * cm.view);
-            std::vector<glm::dvec3> origins, directions;
-            std::vector<std::pair<int, int>> pixels;
-            for (int y = 0; y < H; ++y)
-                for (int x = 0; x < W; ++x) {
-                    if (f.radiance.at(x, y, 3) < 0.5f) continue;
-                    glm::dvec4 far = inv * glm::dvec4((x + 0.5) / W * 2 - 1, 1 - (y + 0.5) / H * 2, 1.0, 1.0);
-                    far /= far.w;
-                    origins.push_back(cm.eye);
-                    directions.push_back(glm::dvec3(far) - cm.eye);
-                    pixels.push_back({x, y});
+            double fraction[2] = {0, 0};
+            for (int curved = 1; curved >= 0; --curved) {
+                gl->renderer().setMesh(std::make_shared<const Mesh>(curved ? mesh : straight), mask);
+                render::RenderSettings s;
+                s.method = method;
+                s.depthScale = depthScale;
+                s.camera.azimuth = -90;
+                s.camera.elevation = 45;
+                s.filtering = false;
+                render::frameSphere(s.camera, {0.0, 0.76, 1.5}, 1.0, double(W) / H);
+                const Frame f = gl->render(s, W, H);
+                const render::CameraMatrices cm = render::cameraMatrices(s.camera, double(W) / H);
+                const glm::dmat4 inv = glm::inverse(cm.projection * cm.view);
+                std::vector<glm::dvec3> origins, directions;
+                std::vector<std::pair<int, int>> pixels;
+                for (int y = 0; y < H; ++y)
+                    for (int x = 0; x < W; ++x) {
+                        if (f.radiance.at(x, y, 3) < 0.5f) continue;
+                        glm::dvec4 far = inv * glm::dvec4((x + 0.5) / W * 2 - 1, 1 - (y + 0.5) / H * 2, 1.0, 1.0);
+                        far /= far.w;
+                        origins.push_back(cm.eye);
+                        directions.push_back(glm::dvec3(far) - cm.eye);
+                        pixels.push_back({x, y});
+                    }
+                const std::vector<DisplacedSurface::Hit> hits = reference.traceAll(origins, directions);
+                int both = 0, within = 0;
+                std::vector<double> errors;
+                for (std::size_t i = 0; i < pixels.size(); ++i) {
+                    if (!hits[i].hit) continue;
+                    const auto [x, y] = pixels[i];
+                    ++both;
+                    const double e = std::max(std::abs(f.hits.at(x, y, 0) - hits[i].uv.x) * g.width,
+                                              std::abs(f.hits.at(x, y, 1) - hits[i].uv.y) * g.height);
+                    errors.push_back(e);
+                    if (e <= 1.5) ++within;
                 }
-            const std::vector<DisplacedSurface::Hit> hits = reference.traceAll(origins, directions);
-            int both = 0, within = 0;
-            std::vector<double> errors;
-            for (std::size_t i = 0; i < pixels.size(); ++i) {
-                if (!hits[i].hit) continue;
-                const auto [x, y] = pixels[i];
-                ++both;
-                const double e = std::max(std::abs(f.hits.at(x, y, 0) - hits[i].uv.x) * g.width,
-                                          std::abs(f.hits.at(x, y, 1) - hits[i].uv.y) * g.height);
-                errors.push_back(e);
-                if (e <= 1.5) ++within;
+                QVERIFY(both > 10000);
+                std::sort(errors.begin(), errors.end());
+                fraction[curved] = double(within) / both;
+                qInfo("%s, %s rays, demo model (352 x 128 maps, k = 4, s = %.3f, EL 45): %d pixels, %.2f%% within 1.5 texels, "
+                      "median %.3f, 99th percentile %.3f, max %.2f texels; %zu drawn pixels the reference misses",
+                      methodName(method).data(), curved ? "curved" : "straight", depthScale, both, 100.0 * fraction[curved],
+                      errors[errors.size() / 2], errors[std::size_t(0.99 * double(errors.size() - 1))], errors.back(),
+                      pixels.size() - std::size_t(both));
             }
-            std::sort(errors.begin(), errors.end());
-            QVERIFY(both > 10000);
-            const double fraction = double(within) / both;
-            qInfo("%s on the demo model (352 x 128 maps, k = 4, s = %.3f, EL 45): %d pixels, %.2f%% within 1.5 texels, "
-                  "median %.3f, 99th percentile %.3f, max %.2f texels; %zu drawn pixels the reference misses",
-                  methodName(method).data(), depthScale, both, 100.0 * fraction, errors[errors.size() / 2],
-                  errors[std::size_t(0.99 * double(errors.size() - 1))], errors.back(), pixels.size() - std::size_t(both));
-            QVERIFY(fraction >= 0.99);
+            QVERIFY(fraction[1] >= 0.99);
+            QVERIFY(fraction[1] >= fraction[0]);
         }
         gl->renderer().setMesh(nullptr);
     }
