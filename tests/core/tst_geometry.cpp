@@ -231,7 +231,8 @@ void TestGeometry::cylinderFrames() {
     checkWellFormed(m);
     checkWinding(m);
     QCOMPARE(m.vertexCount(), expectedSide(cyl.w, k) * expectedSide(cyl.h, k));
-    double worstN = 0.0, worstT = 0.0, worstB = 0.0, worstScale = 0.0;
+    double worstN = 0.0, worstT = 0.0, worstB = 0.0, worstScale = 0.0, worstCurvature = 0.0;
+    QCOMPARE(m.curvatures.size(), m.vertexCount());
     for (std::size_t v = 0; v < m.vertexCount(); ++v) {
         const double u = m.uvs[v].x;
         const glm::dvec3 n(m.normals[v]), t(m.tangents[v]);
@@ -241,9 +242,14 @@ void TestGeometry::cylinderFrames() {
         const glm::dvec3 b = double(m.tangents[v].w) * glm::cross(n, t);
         worstB = std::max(worstB, angleDeg(b, glm::dvec3(0, 1, 0)));
         worstScale = std::max(worstScale, std::fabs(m.uvToWorld[v] / cyl.uvToWorld() - 1.0));
+        // The shape operator: 1/R along the arc (the outward normal turns with the tangent), 0 along the axis.
+        const glm::dvec3 k3(m.curvatures[v]);
+        worstCurvature = std::max({worstCurvature, std::fabs(k3.x * cyl.radius - 1.0), std::fabs(k3.y * cyl.radius),
+                                   std::fabs(k3.z * cyl.radius)});
     }
-    qInfo("k=%d: worst normal %.4f°, tangent %.4f°, bitangent %.4f°, uvToWorld rel. error %.2e", k, worstN, worstT,
-          worstB, worstScale);
+    qInfo("k=%d: worst normal %.4f°, tangent %.4f°, bitangent %.4f°, uvToWorld rel. error %.2e, curvature error %.2e / R", k,
+          worstN, worstT, worstB, worstScale, worstCurvature);
+    QVERIFY(worstCurvature < 1e-2);
     QVERIFY(worstN < 0.5);
     QVERIFY(worstT < 0.5);
     QVERIFY(worstB < 0.5);
