@@ -2,7 +2,8 @@
 add_executable(relievo-cli
     cli/main.cpp cli/Common.cpp cli/Memory.cpp cli/Parsing.cpp
     cli/AlbedoCommand.cpp cli/BenchCommand.cpp cli/ConemapCommand.cpp cli/DemoCommand.cpp cli/LightsCommand.cpp
-    cli/MeshCommand.cpp cli/NormalsCommand.cpp cli/ProbeCommand.cpp cli/ReliefCommand.cpp cli/RenderCommand.cpp)
+    cli/MeshCommand.cpp cli/NormalsCommand.cpp cli/ProbeBuildCommand.cpp cli/ProbeCommand.cpp cli/ReliefCommand.cpp
+    cli/RenderCommand.cpp)
 target_include_directories(relievo-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(relievo-cli PRIVATE relievo_headless CLI11::CLI11 nlohmann_json::nlohmann_json relievo_warnings)
 

@@ -21,3 +21,9 @@ target_sources(relievo_core PRIVATE geometry/DemoModel.cpp)
 target_sources(relievo_core PRIVATE geometry/DisplacedSurface.cpp)
 # Light-probe building (issue 12): OpenCV's photo, features2d and calib3d modules.
 target_link_libraries(relievo_core PRIVATE relievo_opencv)
+# HDR merge of bracketed exposures, response curves, MTB alignment (issue 12).
+target_sources(relievo_core PRIVATE probe/Hdr.cpp)
+# Two views → one probe: rotation from point pairs, automatic alignment, blend (issue 12).
+target_sources(relievo_core PRIVATE probe/Align.cpp)
+# Panoramic formats and transforms, any to any; the ball's circle fit (issue 12).
+target_sources(relievo_core PRIVATE probe/Panorama.cpp)

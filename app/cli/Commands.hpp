@@ -24,6 +24,8 @@ void addNormalsCommand(CLI::App& app, Commands& commands);
 void addReliefCommand(CLI::App& app, Commands& commands);
 void addLightsCommand(CLI::App& app, Commands& commands);
 void addProbeCommand(CLI::App& app, Commands& commands);
+// probe merge, convert, align, blend: after addProbeCommand (they are subcommands of `probe`).
+void addProbeBuildCommands(CLI::App& app, Commands& commands);
 void addConemapCommand(CLI::App& app, Commands& commands);
 void addAlbedoCommand(CLI::App& app, Commands& commands);
 void addRenderCommand(CLI::App& app, Commands& commands);

@@ -1,4 +1,5 @@
-// relievo-cli probe sky: the procedural clear sky as a lat-long EXR.
+// relievo-cli probe sky: the procedural clear sky as a lat-long EXR (the probe-building
+// subcommands are in ProbeBuildCommand.cpp).
 #include "cli/Commands.hpp"
 #include "cli/Common.hpp"
 #include "cli/Parsing.hpp"
@@ -54,8 +55,7 @@ void addProbeCommand(CLI::App& app, Commands& commands) {
     sky->add_option("--turbidity", a->turbidity, "Haze (2 clear .. 10 hazy)")->check(CLI::Range(parameter(Param::Turbidity).min, parameter(Param::Turbidity).max))->capture_default_str();
     sky->add_option("--size", a->size, "WxH, W = 2H")->capture_default_str();
     sky->add_option("-o,--output", a->output, "Output .exr")->required();
-    // `probe` requires a subcommand, so once parsed its only one, `sky`, was given.
-    commands.push_back({probe, [a] { return runSky(*a); }, {}});
+    commands.push_back({sky, [a] { return runSky(*a); }, {}});
 }
 
 }  // namespace relievo::cli

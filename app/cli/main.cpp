@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     addReliefCommand(app, commands);
     addLightsCommand(app, commands);
     addProbeCommand(app, commands);
+    addProbeBuildCommands(app, commands);
     addConemapCommand(app, commands);
     addAlbedoCommand(app, commands);
     addRenderCommand(app, commands);

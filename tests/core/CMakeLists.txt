@@ -35,3 +35,12 @@ set_target_properties(tst_demomodel PROPERTIES AUTOMOC ON)
 # The displaced-surface reference: constant and wavy planes, a cylinder, holes, bad inputs.
 relievo_add_test(tst_displaced SOURCES tst_displaced.cpp LIBS relievo_core)
 set_target_properties(tst_displaced PROPERTIES AUTOMOC ON)
+# HDR merge: synthetic bracketed captures with known radiance and response, EXIF times, bad inputs (issue 12).
+relievo_add_test(tst_hdr SOURCES tst_hdr.cpp LIBS relievo_core PkgConfig::OIIO)
+set_target_properties(tst_hdr PROPERTIES AUTOMOC ON)
+# Two views → one probe: rotation from pairs, lat-long rotation, automatic alignment, blend (issue 12).
+relievo_add_test(tst_align SOURCES tst_align.cpp LIBS relievo_core)
+set_target_properties(tst_align PROPERTIES AUTOMOC ON)
+# Panoramic formats: direction/coordinate consistency, round trips, the mirrored ball, circle fit (issue 12).
+relievo_add_test(tst_panorama SOURCES tst_panorama.cpp LIBS relievo_core)
+set_target_properties(tst_panorama PROPERTIES AUTOMOC ON)
