@@ -44,3 +44,6 @@ set_target_properties(tst_align PROPERTIES AUTOMOC ON)
 # Panoramic formats: direction/coordinate consistency, round trips, the mirrored ball, circle fit (issue 12).
 relievo_add_test(tst_panorama SOURCES tst_panorama.cpp LIBS relievo_core)
 set_target_properties(tst_panorama PROPERTIES AUTOMOC ON)
+# Issue 12's acceptance on a synthetic capture: two ball views, brackets, merge → unwrap → align → blend.
+relievo_add_test(tst_probe_pipeline SOURCES tst_probe_pipeline.cpp LIBS relievo_core)
+set_target_properties(tst_probe_pipeline PROPERTIES AUTOMOC ON)
