@@ -14,3 +14,8 @@ relievo_add_test(tst_cli_mesh SOURCES tst_cli_mesh.cpp LIBS relievo_core)
 set_target_properties(tst_cli_mesh PROPERTIES AUTOMOC ON)
 target_compile_definitions(tst_cli_mesh PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
 add_dependencies(tst_cli_mesh relievo-cli)
+# relievo-cli probe merge, convert, align, blend: outputs against core, bad inputs (issue 12).
+relievo_add_test(tst_cli_probe SOURCES tst_cli_probe.cpp LIBS relievo_core)
+set_target_properties(tst_cli_probe PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_cli_probe PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
+add_dependencies(tst_cli_probe relievo-cli)

@@ -7,11 +7,12 @@
 #include "core/image/Image.hpp"
 #include "core/image/ImageIO.hpp"
 
+#include "CliRun.hpp"
+
 #include <QtTest>
 
 #include <QDir>
 #include <QFileInfo>
-#include <QProcess>
 
 #include <limits>
 #include <QTemporaryDir>
@@ -21,32 +22,9 @@
 #include <cstdint>
 
 using namespace relievo;
+using namespace relievo::testing;
 
 namespace {
-
-constexpr int kTimeoutMs = 60000;
-
-struct Run {
-    QString command, out, err;
-    bool finished = false;
-    int exitCode = -1;
-    QString context() const { return "relievo-cli " + command + "\nstdout:\n" + out + "\nstderr:\n" + err; }
-};
-
-Run runCli(const QStringList& args, const QString& dir) {
-    QProcess p;
-    p.setWorkingDirectory(dir);
-    Run r;
-    r.command = args.join(' ');
-    p.start(QStringLiteral(RELIEVO_CLI), args);
-    if (!p.waitForStarted(kTimeoutMs)) return r;
-    r.finished = p.waitForFinished(kTimeoutMs) && p.exitStatus() == QProcess::NormalExit;
-    if (!r.finished) p.kill(), p.waitForFinished(5000);
-    r.exitCode = p.exitCode();
-    r.out = QString::fromLocal8Bit(p.readAllStandardOutput());
-    r.err = QString::fromLocal8Bit(p.readAllStandardError());
-    return r;
-}
 
 // The k = 1 grid over the pixels of the cells that the coarse grid kept (the reference the
 // CLI's adaptive check uses; written here independently from the vertices' texel centres).
@@ -79,21 +57,6 @@ class CliMesh : public QObject {
     QTemporaryDir m_tmp;
     QString m_model;  // the demo model's folder, written once
 
-    static void checkSuccess(const Run& r) { QVERIFY2(r.finished && r.exitCode == 0, qPrintable(r.context())); }
-
-    // Non-zero exit, an error line holding `wanted` (alternatives separated by '|'), and the
-    // folder holds no file but `keep`.
-    static void checkRefusal(const Run& r, const QString& dir, const QString& wanted, const QStringList& keep = {}) {
-        QVERIFY2(r.finished, qPrintable("no exit: " + r.context()));
-        QVERIFY2(r.exitCode != 0, qPrintable(r.context()));
-        QVERIFY2(r.err.contains("relievo-cli: error:"), qPrintable(r.context()));
-        bool found = false;
-        for (const QString& w : wanted.split('|')) found = found || r.err.contains(w, Qt::CaseInsensitive);
-        QVERIFY2(found, qPrintable("the error lacks '" + wanted + "': " + r.context()));
-        const QStringList left = QDir(dir).entryList(QDir::Files | QDir::Hidden | QDir::System);
-        QVERIFY2(left == keep, qPrintable("left behind: " + left.join(", ") + "\n" + r.context()));
-    }
-
     QString freshDir(const QString& name) {
         const QString dir = m_tmp.filePath(name);
         if (!QDir().mkpath(dir)) qFatal("cannot create %s", qPrintable(dir));
@@ -105,7 +68,7 @@ private slots:
     void initTestCase() {
         QVERIFY(m_tmp.isValid());
         m_model = m_tmp.filePath("model");
-        const Run r = runCli({"demo", "--model", m_model}, m_tmp.path());
+        const CliRun r = runCli({"demo", "--model", m_model}, m_tmp.path());
         checkSuccess(r);
     }
 
@@ -137,7 +100,7 @@ private slots:
 
     void gridMeshReadsBack() {
         const QString dir = freshDir("grid");
-        const Run r = runCli({"mesh", "--geometry", QString::fromStdString(geometryPath()), "--triangle-size", "8", "-o", "m.obj"}, dir);
+        const CliRun r = runCli({"mesh", "--geometry", QString::fromStdString(geometryPath()), "--triangle-size", "8", "-o", "m.obj"}, dir);
         checkSuccess(r);
         const GeometryImage gi = loadGeometryImage(geometryPath());
         MeshStats stats;
@@ -156,7 +119,7 @@ private slots:
 
     void adaptiveWithinBound() {
         const QString dir = freshDir("adaptive");
-        const Run r = runCli({"mesh", "--geometry", QString::fromStdString(geometryPath()), "--triangle-size", "8", "--adaptive", "0.002",
+        const CliRun r = runCli({"mesh", "--geometry", QString::fromStdString(geometryPath()), "--triangle-size", "8", "--adaptive", "0.002",
                               "-o", "a.obj"}, dir);
         checkSuccess(r);
         QVERIFY2(r.out.contains("ratio"), qPrintable(r.out));
