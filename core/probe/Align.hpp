@@ -1,5 +1,5 @@
 #pragma once
-// Two views of a mirrored ball → one light probe (SPEC.md §6, docs/ALGORITHMS.md §6 "Two views").
+// Two views of a mirrored ball → one light probe (docs/ALGORITHMS.md §6.3).
 // Both inputs are latitude-longitude maps of the same size (§1.5), already unwrapped from the
 // ball photos: view A defines the probe frame, view B is rotated onto it and the two are blended
 // with a mask C: result = A·C + B·(1 − C).

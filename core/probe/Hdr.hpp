@@ -1,5 +1,5 @@
 #pragma once
-// Merging a bracketed exposure series into one linear HDR image (SPEC.md §6, ALGORITHMS.md §6).
+// Merging a bracketed exposure series into one linear HDR image (docs/ALGORITHMS.md §6.1).
 //
 //   linear response (RAW, float, or integer code values taken as linear):
 //       E = Σⱼ w(Zⱼ) · Zⱼ / Δtⱼ  /  Σⱼ w(Zⱼ)

@@ -1,5 +1,5 @@
 #pragma once
-// Panoramic formats and transforms, any to any (SPEC §6, ALGORITHMS.md §6 "Panoramic formats").
+// Panoramic formats and transforms, any to any (docs/ALGORITHMS.md §6.2).
 //
 // Every format maps a continuous pixel coordinate (x, y) — measured from the top-left corner,
 // image y down, pixel centres at +0.5 — to a unit direction in the PROBE FRAME, the lat-long's

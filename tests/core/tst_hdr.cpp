@@ -1,4 +1,4 @@
-// HDR merge of bracketed exposures (SPEC.md §6, docs/ALGORITHMS.md §6): a synthetic capture of
+// HDR merge of bracketed exposures (docs/ALGORITHMS.md §6.1): a synthetic capture of
 // a known linear scene through a known camera response, written as 8-bit files and read back;
 // response recovery, the merge against the known radiance, the clip mask, exact linear (EXR)
 // merges, response files, MTB alignment, EXIF exposure times and the errors for bad inputs.

@@ -8,6 +8,10 @@
 #include "core/probe/Align.hpp"
 #include "core/probe/Hdr.hpp"
 #include "core/probe/Panorama.hpp"
+#include "core/probe/ProbeBuild.hpp"
+#include "core/image/ImageIO.hpp"
+
+#include <QTemporaryDir>
 
 #include <QtTest>
 
@@ -216,6 +220,76 @@ private slots:
         qInfo("%d median-cut lights: directions within %.2f pixels, powers within %.2f%%", count, worstPixels, 100 * worstPower);
         QVERIFY(worstPixels <= 2.0);
         QVERIFY(worstPower <= 0.02);
+    }
+
+    // The same capture as files (8-bit PNGs, times given) through the project's description of
+    // a build (ProbeBuildInputs, as the probe editor and `probe build` run it): the result is
+    // the steps' own, and the description survives its JSON with paths relative to the project.
+    void buildFromFilesIsTheSteps() {
+        QTemporaryDir dir;
+        const int W = 256, H = 128, ball = 256;
+        const Image env = environment(W, H);
+        const glm::dmat3 rb = glm::dmat3(glm::rotate(glm::dmat4(1.0), pi / 2, glm::dvec3(0, 0, 1)));
+        ProbeBuildInputs build;
+        build.width = W;
+        std::array<std::vector<ExposureImage>, 2> series{bracket(renderMirrorBall(env, ball), 1),
+                                                          bracket(renderMirrorBall(env, ball, rb), 2)};
+        for (int v = 0; v < 2; ++v)
+            for (std::size_t j = 0; j < series[v].size(); ++j) {
+                const std::string path = dir.filePath(QString("view%1_%2.png").arg(v).arg(j)).toStdString();
+                writeImage(path, series[v][j].image, {PixelFormat::UInt8, {}});
+                build.views[v].exposures.push_back(path);
+                build.views[v].times.push_back(series[v][j].exposure.seconds);
+            }
+        build.views[0].circle = BallCircle{ball / 2.0, ball / 2.0, ball / 2.0};
+        build.output = dir.filePath("probe.exr").toStdString();
+        const ProbeBuildResult built = buildProbe(build);
+        QVERIFY(built.notes.size() >= 4);
+        QVERIFY(std::abs(built.circles[1].radius - ball / 2.0) < 1.0);  // view 2's circle fitted
+
+        // The steps by hand, from the same files (8-bit codes read back differ from the
+        // in-memory ones by a float rounding, which moves the response's samples).
+        for (int v = 0; v < 2; ++v)
+            for (std::size_t j = 0; j < series[v].size(); ++j)
+                series[v][j] = readExposure(build.views[v].exposures[j], build.views[v].times[j]);
+        const ResponseCurve curve = recoverResponse(series[0]);
+        PanoramaOptions unwrap;
+        unwrap.width = W, unwrap.height = H;
+        unwrap.circle = built.circles[0];
+        const Image a = convertPanorama(mergeExposures(series[0], &curve).hdr, PanoramaFormat::Ball, PanoramaFormat::LatLong, unwrap);
+        unwrap.circle = built.circles[1];
+        const Image b = convertPanorama(mergeExposures(series[1], &curve).hdr, PanoramaFormat::Ball, PanoramaFormat::LatLong, unwrap);
+        const Rotation r = alignAutomatically(a, b);
+        const Image bt = rotateLatLong(b, r.r);
+        const Image blended = blendProbes(a, bt, proposeBlendMask(W, H, {-1, 0, 0}, r.r * glm::dvec3(-1, 0, 0)));
+        double worst = 0;
+        for (std::size_t i = 0; i < blended.pixels.size(); ++i)
+            worst = std::max(worst, double(std::abs(blended.pixels[i] - built.probe.pixels[i])));
+        QVERIFY2(worst < 1e-5, qPrintable(QString::number(worst)));
+        QVERIFY(angleOf(built.rotation.r * glm::transpose(rb)) < 0.3);
+
+        // JSON with relative paths; a moved folder still finds the files.
+        build.response = dir.filePath("camera.json").toStdString();
+        build.automaticAlignment = false;
+        build.pairs = {{{10.5, 20.25}, {30.0, 40.0}}, {{50, 60}, {70, 80}}};
+        const std::string text = probeBuildToJson(build, dir.path().toStdString());
+        QVERIFY(text.find("\"relative\":\"view0_0.png\"") != std::string::npos);
+        const ProbeBuildInputs back = probeBuildFromJson(text, dir.path().toStdString(), "p.relievo");
+        QVERIFY(back == build);
+        auto refused = [&](const std::string& json, const char* part) {
+            try {
+                probeBuildFromJson(json, "/", "p.relievo");
+            } catch (const Error& e) {
+                return std::string(e.what()).find(part) != std::string::npos;
+            }
+            return false;
+        };
+        QVERIFY(refused(R"({"width": 15})", "'lighting.build.width'"));
+        QVERIFY(refused(R"({"views": [{"exposures": [], "times": [1]}]})", "one time per exposure"));
+        QVERIFY(refused(R"({"alignment": "magic"})", "auto or points"));
+        QVERIFY(refused(R"({"views": [{"circle": [1, 2]}]})", "[cx, cy, radius]"));
+        QVERIFY(refused(R"({"response": "sometimes"})", "'lighting.build.response'"));
+        QVERIFY(refused("[1", "not valid JSON"));
     }
 };
 
