@@ -32,7 +32,8 @@ AlgorithmPanel::AlgorithmPanel(Document* doc, QWidget* parent)
     split->setToolTip(tr("The right half of the view shows the method chosen here, on the same model and camera"));
     splitMethod->setToolTip(tr("The method shown in the right half of the split view"));
     display->setToolTip(tr("Shaded, albedo, normals (xyz as RGB), depth at the hit (white = top), or hit steps: a heat map "
-                           "of each pixel's depth fetches (blue few, red 32 or more)"));
+                           "of each pixel's depth fetches (blue few, red 32 or more); with a model: its triangles over the albedo "
+                           "(wireframe), the tangent frame (T as RGB) or the hole mask (white = surface, yellow = hole)"));
     exposure->setToolTip(tr("Exposure of the view, in EV"));
     tone->setToolTip(tr("How radiance maps to the screen: clamp, Reinhard or ACES"));
     form->addRow(tr("Method"), method);

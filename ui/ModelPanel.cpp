@@ -164,6 +164,8 @@ ModelPanel::ModelPanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     macroInfo_->setToolTip(tr("Triangles of the mesh drawn (and of the full grid or the imported mesh), hole pixels"));
     macroForm->addRow(tr("Mesh"), macroInfo_);
     form->addRow(macroBox);
+    geometry_->setPlaceholderText(tr("the plane; drop a geometry image here"));
+    mesh_->setPlaceholderText(tr("drop a mesh here (OBJ, PLY, glTF)"));
     connect(geometry_, &FileDropEdit::fileDropped, this, &ModelPanel::setGeometryFile);
     connect(mesh_, &FileDropEdit::fileDropped, this, &ModelPanel::setMeshFile);
 
@@ -245,7 +247,11 @@ ModelPanel::ModelPanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     connect(scheduler_, &Scheduler::macroChanged, this, &ModelPanel::showMacro);
     connect(scheduler_, &Scheduler::productStateChanged, this, &ModelPanel::showMacro);
     connect(doc_, &Document::changed, this, [this](const ChangeSet& c) {
-        if (c.touches(Product::Macro)) showMacro();
+        if (!c.touches(Product::Macro)) return;
+        showMacro();
+        // A mesh built before (held by the scheduler) is current again at once, without landing:
+        // its texture is offered after this edit (not inside it).
+        QMetaObject::invokeMethod(this, &ModelPanel::useMeshTexture, Qt::QueuedConnection);
     });
     connect(scheduler_, &Scheduler::requestFailed, this, [this](const QString& m) { showNotice(tr("Not loaded: %1").arg(m)); });
     // A request that did not reach the document: show the document's values again (and the

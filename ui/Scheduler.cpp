@@ -296,8 +296,9 @@ void Scheduler::updateShownMacro(const Project& p) {
         emit productStateChanged();
     }
     if (next == shownMacro_) return;
-    shownMacro_ = std::move(next);
-    emit shownMacroChanged();
+    auto old = std::exchange(shownMacro_, std::move(next));
+    emit shownMacroChanged();  // the viewport lets go of the old one
+    retire(std::move(old));
 }
 
 std::shared_ptr<const MacroProduct> Scheduler::macro() const {

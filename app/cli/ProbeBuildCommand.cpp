@@ -1,4 +1,4 @@
-// relievo-cli probe merge | convert | align | blend: building a light probe from photos of a
+// relievo-cli probe merge | convert | align | blend | build: building a light probe from photos of a
 // mirrored ball (docs/ALGORITHMS.md §6), each step a thin client of core/probe.
 #include "cli/Commands.hpp"
 #include "cli/Common.hpp"
@@ -12,6 +12,8 @@
 #include "core/probe/Align.hpp"
 #include "core/probe/Hdr.hpp"
 #include "core/probe/Panorama.hpp"
+#include "core/probe/ProbeBuild.hpp"
+#include "core/project/Project.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -245,10 +247,40 @@ int runBlend(const BlendArgs& args) {
     return 0;
 }
 
+// ---- build: a project's probe build, the probe editor's pipeline ----
+struct BuildArgs {
+    std::string project, output;
+};
+
+int runBuild(const BuildArgs& a) {
+    const Project project = loadProjectFile(a.project);
+    const ProbeBuildInputs& build = project.probe.build;
+    if (build.empty()) throw Error(quotedPath(a.project) + ": the project describes no probe build (lighting.build)");
+    const std::string output = a.output.empty() ? build.output : a.output;
+    if (output.empty()) throw Error(quotedPath(a.project) + ": its probe build names no output; give -o");
+    requireExtension("-o", output, {".exr"});
+    OutputSet outputs;
+    outputs.add(output);
+    TerminalProgress bar("probe");
+    const ProbeBuildResult r = buildProbe(build, &bar);
+    for (const std::string& n : r.notes) std::printf("%s\n", n.c_str());
+    warn(r.warnings);
+    writeFloat(outputs, output, r.probe);
+    outputs.commit();
+    std::printf("wrote %s (%d×%d)\n", output.c_str(), r.probe.width, r.probe.height);
+    return 0;
+}
+
 }  // namespace
 
 void addProbeBuildCommands(CLI::App& app, Commands& commands) {
     CLI::App* probe = app.get_subcommand("probe");
+
+    auto bu = std::make_shared<BuildArgs>();
+    auto* build = probe->add_subcommand("build", "Build the probe a project describes (the probe editor's steps, headless)");
+    build->add_option("--project", bu->project, "The .relievo project")->required();
+    build->add_option("-o,--output", bu->output, "Output .exr (default: the build's own output)");
+    commands.push_back({build, [bu] { return runBuild(*bu); }, [bu] { return std::vector<std::string>{bu->project}; }});
 
     auto m = std::make_shared<MergeArgs>();
     auto* merge = probe->add_subcommand("merge", "Merge a bracketed exposure series into a linear HDR image");

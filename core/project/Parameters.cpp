@@ -193,6 +193,14 @@ Parameter colour(Param id, std::string_view key, const char* label, Products inv
     return p;
 }
 
+// The probe editor's description: no product depends on it (the built probe enters the
+// environment through lighting.probe when the user uses it).
+Parameter probeBuild(Param id, std::string_view key, const char* label) {
+    Parameter p = row(id, key, label, ParamKind::ProbeBuild);
+    p.build = [](Project& pr) -> ProbeBuildInputs& { return pr.probe.build; };
+    return p;
+}
+
 constexpr Products view = Product::View;
 constexpr Products normals = Product::View | Product::Normals;
 constexpr Products cones = Product::View | Product::Cones;
@@ -258,6 +266,7 @@ std::vector<Parameter> makeTable() {
              RELIEVO_NUMBER(render.probeRotation), -360.0, 360.0, 5.0, 1, deg),
         boolean(P::EnvironmentBackground, "lighting.background", "Probe background", view,
                 RELIEVO_NUMBER(render.environmentBackground)),
+        probeBuild(P::ProbeBuild, "lighting.build", "Probe build"),
 
         text(P::RelaxedConeKey, ParamKind::String, "cone_cache.relaxed", "Relaxed cone cache entry", none,
              RELIEVO_TEXT(relaxedConeKey)),
@@ -346,12 +355,14 @@ const Parameter* findParameter(std::string_view key) {
 bool Parameter::differs(const Project& a, const Project& b) const {
     if (get) return get(a) != get(b);
     if (text) return textOf(a) != textOf(b);
+    if (build) return !(build(const_cast<Project&>(a)) == build(const_cast<Project&>(b)));
     return colourOf(a) != colourOf(b);
 }
 
 void Parameter::copy(const Project& from, Project& to) const {
     if (get) set(to, get(from));
     else if (text) text(to) = textOf(from);
+    else if (build) build(to) = build(const_cast<Project&>(from));
     else colour(to) = colourOf(from);
 }
 

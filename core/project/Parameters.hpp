@@ -124,7 +124,7 @@ enum class Param : std::uint8_t {
     Method, Shadows, ShadowEpsilon, Filtering, Display, SplitView, SplitMethod,
     // lighting (environment)
     LightingMode, ProbePath, DemoSky, SunAzimuth, SunElevation, Turbidity, LightSetPath, LightCount, Markers,
-    PreviewExposure, Placement, ProbeRotation, EnvironmentBackground,
+    PreviewExposure, Placement, ProbeRotation, EnvironmentBackground, ProbeBuild,
     // cone cache references (derived; invalidate nothing)
     RelaxedConeKey, ConservativeConeKey,
     // steps
@@ -149,6 +149,7 @@ enum class ParamKind : std::uint8_t {
     Path,    // absolute path in memory, {relative, absolute} in files
     String,  // plain text
     Colour,  // linear RGB, three numbers in [0, 1e6]
+    ProbeBuild,  // the probe editor's description (core/probe/ProbeBuild.hpp): a JSON object
 };
 
 struct Parameter {
@@ -169,6 +170,7 @@ struct Parameter {
     void (*set)(Project&, double) = nullptr;
     std::string& (*text)(Project&) = nullptr;
     glm::vec3& (*colour)(Project&) = nullptr;
+    ProbeBuildInputs& (*build)(Project&) = nullptr;
 
     bool numeric() const { return get != nullptr; }
     double defaultValue() const { return get(Project{}); }  // numeric only

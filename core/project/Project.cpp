@@ -138,6 +138,11 @@ std::string projectToJson(const Project& p, const std::string& projectPath) {
             v = {c.r, c.g, c.b};
             break;
         }
+        case ParamKind::ProbeBuild:
+            v = prm.build(const_cast<Project&>(p)) == ProbeBuildInputs{}
+                    ? json(nullptr)
+                    : json::parse(probeBuildToJson(prm.build(const_cast<Project&>(p)), base.string()));
+            break;
         }
     }
     return j.dump(2) + "\n";
@@ -207,6 +212,9 @@ Project projectFromJson(const std::string& text, const std::string& projectPath)
         case ParamKind::Path: in.path(key, prm.text(p), base); break;
         case ParamKind::String: in.string(key, prm.text(p)); break;
         case ParamKind::Colour: in.colour(key, prm.colour(p)); break;
+        case ParamKind::ProbeBuild:
+            if (const json* v = in.find(key); v && !v->is_null()) prm.build(p) = probeBuildFromJson(v->dump(), base.string(), projectPath);
+            break;
         }
     }
     if (!p.model.demo && !p.model.demoModel && p.model.depthPath.empty() && p.model.reliefPath.empty())

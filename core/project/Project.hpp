@@ -2,6 +2,7 @@
 // Project files (.relievo): a whole session as versioned JSON. Input paths are stored relative to
 // the project file (and absolute as a fallback), so a project folder can move with its images.
 #include "core/relief/ReliefInputs.hpp"
+#include "core/probe/ProbeBuild.hpp"
 #include "core/project/RenderSettings.hpp"
 
 #include <string>
@@ -42,6 +43,9 @@ struct ProbeInputs {
     int lightCount = 128;
     bool markers = false;      // light markers in the view
     double previewExposure = -4.0;
+    // How the probe is built from mirrored-ball photos (the probe editor, `probe build`); its
+    // output becomes `probePath` when the user uses it. Rendering never needs it.
+    ProbeBuildInputs build;
     bool operator==(const ProbeInputs&) const = default;
     bool hasSource() const { return demoSky || !probePath.empty() || !lightSetPath.empty(); }
 };

@@ -7,6 +7,8 @@
 #include "core/image/ImageIO.hpp"
 #include "core/lighting/Probe.hpp"
 #include "core/probe/Panorama.hpp"
+#include "core/probe/ProbeBuild.hpp"
+#include "core/project/Project.hpp"
 
 #include <QTemporaryDir>
 #include <QtTest>
@@ -129,6 +131,34 @@ private slots:
         QCOMPARE(blend.at(10, 20, 1), env.at(10, 20, 1));
         QCOMPARE(blend.at(100, 20, 1), b.at(100, 20, 1));
         checkSuccess(runCli({"probe", "blend", "env.exr", "b_aligned.exr", "--auto-mask", "90", "--save-mask", "auto.png", "-o", "blend2.exr"}, dir));
+    }
+
+    // `probe build --project` runs the project's build (as the probe editor does) and writes
+    // what buildProbe computes; a project without a build is refused.
+    void buildFromProject() {
+        const QString dir = freshDir("build");
+        const Image env = environment(128, 64);
+        const Image ball = renderMirrorBall(env, 160);
+        Project project;
+        for (int j = 0; j < 3; ++j) {
+            const double t = std::pow(4.0, j - 1);
+            Image e = ball;
+            for (float& v : e.pixels) v = std::min(1.0f, float(v * t));
+            const std::string path = in(dir, qPrintable(QString("e%1.exr").arg(j)));
+            writeImage(path, e, {PixelFormat::Float, {"R", "G", "B"}});
+            project.probe.build.views[0].exposures.push_back(path);
+            project.probe.build.views[0].times.push_back(t);
+        }
+        project.probe.build.width = 128;
+        project.probe.build.output = in(dir, "probe.exr");
+        saveProjectFile(project, in(dir, "p.relievo"));
+        checkSuccess(runCli({"probe", "build", "--project", "p.relievo"}, dir));
+        const Image written = readImage(in(dir, "probe.exr"));
+        const Image expected = buildProbe(loadProjectFile(in(dir, "p.relievo")).probe.build).probe;
+        QVERIFY(maxDifference(written, expected) < 1e-6);
+        saveProjectFile(Project{}, in(dir, "empty.relievo"));
+        const QStringList keep = QDir(dir).entryList(QDir::Files);
+        checkRefusal(runCli({"probe", "build", "--project", "empty.relievo", "-o", "x.exr"}, dir), dir, "no probe build", keep);
     }
 
     void badInputs() {

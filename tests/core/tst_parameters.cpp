@@ -41,6 +41,7 @@ void perturb(const Parameter& prm, Project& p) {
     case ParamKind::Path:
     case ParamKind::String: prm.text(p) += "/perturbed-" + std::string(prm.key); break;
     case ParamKind::Colour: prm.colour(p) += glm::vec3(0.25f, 0.0f, 0.5f); break;
+    case ParamKind::ProbeBuild: prm.build(p).width += 2; break;
     }
 }
 
@@ -187,9 +188,10 @@ private slots:
             }
             QVERIFY2(seen == prm.invalidates.without(Product::View),
                      qPrintable(QString("%1 names %2 but changes only %3").arg(prm.label, names(prm.invalidates), names(seen))));
-            // Everything repaints the view but the derived cache references and the preview's
-            // own exposure (the Probe panel's picture only).
-            if (prm.id != Param::RelaxedConeKey && prm.id != Param::ConservativeConeKey && prm.id != Param::PreviewExposure)
+            // Everything repaints the view but the derived cache references, the preview's own
+            // exposure (the Probe panel's picture only) and the probe editor's description.
+            if (prm.id != Param::RelaxedConeKey && prm.id != Param::ConservativeConeKey && prm.id != Param::PreviewExposure &&
+                prm.id != Param::ProbeBuild)
                 QVERIFY2(prm.invalidates.has(Product::View), prm.label);
         }
     }

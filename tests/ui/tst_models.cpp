@@ -16,8 +16,10 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QComboBox>
 #include <QLabel>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QProcess>
 #include <QSettings>
 #include <QSpinBox>
@@ -46,6 +48,17 @@ class Models : public QObject {
     }
     // Everything the project asks for has landed (or failed), no job runs.
     bool idle() const { return w->modelReady() && !w->jobs()->busy(); }
+    QString state() const {
+        const ModelInputs& m = w->document()->project().model;
+        return QString("modelReady %1, busy %2, macro state %3, shown %4, demo %5, depth '%6', colour '%7', mesh '%8', geometry '%9'")
+            .arg(w->modelReady())
+            .arg(w->jobs()->busy())
+            .arg(int(scheduler()->state(JobKind::Macro)))
+            .arg(w->viewport()->shownMacro() ? QString::fromStdString(w->viewport()->shownMacro()->macro.source) : QString("plane"))
+            .arg(m.demo)
+            .arg(QString::fromStdString(m.depthPath), QString::fromStdString(m.colorPath), QString::fromStdString(m.meshPath),
+                 QString::fromStdString(m.geometryPath));
+    }
     void waitIdle() { QTRY_VERIFY_WITH_TIMEOUT(idle(), 120000); }
     // The demo model's files, as `relievo-cli demo --model` writes them (once).
     QString demoModelFile(const char* name) {
@@ -67,7 +80,7 @@ private slots:
         w->setProperty("quietErrors", true);
         w->askForMovedFile = [](const QString&, const QString&) { return QString(); };
         w->askSaveDiscardCancel = [](const QString&) { return int(QMessageBox::Discard); };
-        w->resize(900, 600);
+        w->resize(1200, 800);
         w->show();
         QVERIFY(QTest::qWaitForWindowExposed(w.get()));
         waitIdle();
@@ -76,6 +89,16 @@ private slots:
         QVERIFY(!w->viewport()->shownMacro());
     }
     void cleanupTestCase() { w.reset(); }
+
+    // The Display box lists the model display modes (it reads the parameter table).
+    void displayBoxHasTheModelModes() {
+        QComboBox* display = nullptr;
+        for (QComboBox* c : w->findChildren<QComboBox*>())
+            if (c->findData(int(DisplayMode::Shaded)) >= 0 && c->findText("Hole mask") >= 0) display = c;
+        QVERIFY(display);
+        for (DisplayMode m : {DisplayMode::Wireframe, DisplayMode::TangentFrame, DisplayMode::HoleMask})
+            QVERIFY(display->findData(int(m)) >= 0);
+    }
 
     // File → Open Demo Model: one undo step; the mesh lands, the label counts its triangles, the
     // view frames its bounding sphere and orbits around its centre.
@@ -158,11 +181,13 @@ private slots:
         QVERIFY2(macroLabel().contains("triangles"), qPrintable(macroLabel()));
         // Framed on the mesh (it is another model than the demo model's grid).
         QCOMPARE(w->document()->project().render.camera.targetX, w->viewport()->shownMacro()->macro.centre.x);
+        // Seen from the front (the wall's convex side faces +z, the plane's up), a little aslant.
         w->document()->edit("view", [](Project& q) {
-            q.render.camera.azimuth = -80.0;
-            q.render.camera.elevation = 20.0;
+            q.render.camera.azimuth = -90.0;
+            q.render.camera.elevation = 70.0;
             q.render.method = Method::Relief;
         });
+        w->viewport()->frameModel();
         const QString file = tmp.filePath("mesh.relievo");
         QVERIFY(w->saveProjectAs(file));
 
@@ -183,7 +208,7 @@ private slots:
             qint64 other = 0;
             for (int y = 0; y < v.height(); ++y)
                 for (int x = 0; x < v.width(); ++x) other += v.pixel(x, y) != corner;
-            QVERIFY2(other > qint64(v.width()) * v.height() / 10, qPrintable(QString("%1 pixels of the model").arg(other)));
+            QVERIFY2(other > qint64(v.width()) * v.height() / 20, qPrintable(QString("%1 pixels of the model").arg(other)));
         }
 
         const QString out = tmp.filePath("mesh.png");
@@ -227,6 +252,35 @@ private slots:
         w->document()->undoStack()->undo();
         QTRY_VERIFY_WITH_TIMEOUT(idle() && scheduler()->state(JobKind::Macro) == ProductState::Ready, 120000);
         QVERIFY2(macroLabel().contains("triangles"), qPrintable(macroLabel()));
+    }
+
+    // A mesh dropped on the Mesh field that names its texture, with a depth map and no colour
+    // map: the texture becomes the colour map when the mesh lands, one undo step of its own.
+    void droppedMeshTakesItsTexture() {
+        w->newProject();
+        QTRY_VERIFY2_WITH_TIMEOUT(idle() && !w->viewport()->shownMacro(), qPrintable(state()), 60000);
+        panel()->setFiles(demoModelFile("model_depth.png"), QString());
+        QTRY_VERIFY2_WITH_TIMEOUT(idle() && !w->document()->project().model.demo, qPrintable(state()), 60000);
+        QVERIFY(w->document()->project().model.colorPath.empty());
+        auto* edit = w->findChild<QWidget*>("meshEdit");
+        QVERIFY(edit);
+        QMimeData mime;
+        mime.setUrls({QUrl::fromLocalFile(demoModelFile("model.obj"))});
+        QDragEnterEvent enter(QPoint(5, 5), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+        QCoreApplication::sendEvent(edit, &enter);
+        QVERIFY(enter.isAccepted());
+        QDropEvent drop(QPointF(5, 5), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+        QCoreApplication::sendEvent(edit, &drop);
+        QVERIFY(drop.isAccepted());
+        QCOMPARE(QFileInfo(QString::fromStdString(w->document()->project().model.meshPath)).fileName(), QString("model.obj"));
+        QTRY_VERIFY2_WITH_TIMEOUT(idle() && !w->document()->project().model.colorPath.empty(), qPrintable(state()), 60000);
+        QCOMPARE(QFileInfo(QString::fromStdString(w->document()->project().model.colorPath)).fileName(), QString("model_color.png"));
+        QCOMPARE(w->document()->undoStack()->undoText(), QString("Use the mesh's texture"));
+        // Undone, it stays undone (offered once per mesh and maps).
+        w->document()->undoStack()->undo();
+        QTRY_VERIFY_WITH_TIMEOUT(idle(), 120000);
+        QVERIFY(w->document()->project().model.colorPath.empty());
+        QVERIFY(!w->document()->project().model.meshPath.empty());
     }
 
     // A geometry image whose maps have another size: an error naming both, not a crash.

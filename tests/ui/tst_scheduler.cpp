@@ -247,6 +247,8 @@ private slots:
                 }
             } else if (prm.kind == ParamKind::Colour) {
                 prm.colour(after) += glm::vec3(0.25f);
+            } else if (prm.kind == ParamKind::ProbeBuild) {
+                prm.build(after).width += 2;
             } else {
                 prm.text(after).push_back('x');
             }
@@ -279,6 +281,36 @@ private slots:
                 Q_UNUSED(k);
             }
         }
+    }
+
+    // The macrostructure: triangle sizes changed before their mesh lands supersede it (only the
+    // last one is held and shown); its changes never reload the model; back to the plane, nothing
+    // is shown and no job runs.
+    void macroIsItsOwnProduct() {
+        Project start = base();
+        start.model = ModelInputs{};
+        start.model.demo = false;
+        start.model.demoModel = true;
+        scheduler = std::make_unique<Scheduler>(doc.get(), jobs.get());
+        doc->reset(start, QString());
+        waitReady();
+        QVERIFY(scheduler->shownMacro() && scheduler->shownMacro()->key.triangleSize == 20);
+        const auto model = scheduler->model();
+        scheduler->clearStartedJobs();
+        for (int size : {10, 6, 4}) doc->setParameter(Param::TriangleSize, size);
+        waitReady();
+        QCOMPARE(scheduler->model(), model);
+        for (JobKind k : scheduler->startedJobs()) QCOMPARE(k, JobKind::Macro);
+        QVERIFY(scheduler->macro() && scheduler->macro()->key.triangleSize == 4);
+        QCOMPARE(scheduler->shownMacro(), scheduler->macro());
+        QCOMPARE(scheduler->state(JobKind::Macro), ProductState::Ready);
+        doc->edit("plane", [](Project& p) {
+            p.model.demoModel = false;
+            p.model.demo = true;
+        });
+        waitReady();
+        QVERIFY(!scheduler->shownMacro());
+        QCOMPARE(scheduler->state(JobKind::Macro), ProductState::NotNeeded);
     }
 
     // Start a slow load (4096²), change the model before it lands: the first never shows up.
