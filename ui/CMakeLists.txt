@@ -12,3 +12,5 @@ target_sources(relievo_ui PRIVATE Autosave.cpp)
 # image dialogs list OpenImageIO's extensions (FileDropEdit).
 target_sources(relievo_ui PRIVATE StatusText.cpp)
 target_link_libraries(relievo_ui PRIVATE TBB::tbb PkgConfig::OIIO)
+# The probe editor (issue 12): a separate window over project.probe.build.
+target_sources(relievo_ui PRIVATE ProbeEditor.cpp)

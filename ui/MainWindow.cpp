@@ -9,6 +9,7 @@
 #include "ui/FileDropEdit.hpp"
 #include "ui/JobsPanel.hpp"
 #include "ui/ModelPanel.hpp"
+#include "ui/ProbeEditor.hpp"
 #include "ui/ProbePanel.hpp"
 #include "ui/Scheduler.hpp"
 #include "ui/StepsPanel.hpp"
@@ -161,6 +162,8 @@ MainWindow::~MainWindow() {
     autosave_->stop();  // an orderly end: the user has been asked about unsaved changes
     jobs_->cancelAll();
     jobs_->waitForAll();
+    delete probeEditor_;  // before the document and the jobs it refers to
+    probeEditor_ = nullptr;
 }
 
 void MainWindow::fitToScreen() {
@@ -313,6 +316,11 @@ void MainWindow::buildDocks() {
     model->raise();
 }
 
+ProbeEditor* MainWindow::probeEditor() {
+    if (!probeEditor_) probeEditor_ = new ProbeEditor(doc_, jobs_, this);
+    return probeEditor_;
+}
+
 void MainWindow::buildMenus() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
     // Explicit keys: without a desktop theme Qt's standard keys are partly empty (Save As is).
@@ -331,6 +339,14 @@ void MainWindow::buildMenus() {
     file->addAction(tr("Open &Colour Map…"), this, [this] { modelPanel_->chooseColor(); });
     file->addAction(tr("Open &Geometry Image…"), this, [this] { modelPanel_->chooseGeometry(); });
     file->addAction(tr("Open &Mesh…"), this, [this] { modelPanel_->chooseMesh(); });
+    named(file->addAction(tr("&Build Probe from Photos…"), this,
+                          [this] {
+                              ProbeEditor* e = probeEditor();
+                              e->show();
+                              e->raise();
+                              e->activateWindow();
+                          }),
+          "actionBuildProbe");
     QAction* demoModel = named(file->addAction(tr("Open Demo &Model"), this, &MainWindow::openDemoModel), "actionOpenDemoModel");
     demoModel->setToolTip(tr("The built-in curved wall with an arch: geometry, depth and colour procedural"));
     file->addSeparator();

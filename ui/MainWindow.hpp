@@ -19,6 +19,7 @@ namespace relievo::ui {
 class Document;
 class JobManager;
 class ModelPanel;
+class ProbeEditor;
 class Scheduler;
 class Viewport;
 
@@ -32,6 +33,8 @@ public:
     JobManager* jobs() const { return jobs_; }
     Scheduler* scheduler() const { return scheduler_; }
     Viewport* viewport() const { return viewport_; }
+    // File → Build Probe from Photos…: the probe editor, a separate window (made on first use).
+    ProbeEditor* probeEditor();
 
     // Opens a project; returns false (after telling the user) when it cannot.
     bool openProject(const QString& path);
@@ -101,6 +104,7 @@ private:
     Scheduler* scheduler_;
     Viewport* viewport_;
     ModelPanel* modelPanel_ = nullptr;
+    ProbeEditor* probeEditor_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QMenu* viewMenu_ = nullptr;
     Autosave* autosave_ = nullptr;

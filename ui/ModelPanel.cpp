@@ -368,7 +368,7 @@ void ModelPanel::showChannels() {
     channel_->setEnabled(!path.isEmpty());
 
     QString text;
-    if (path.isEmpty()) text = tr("(demo wall)");
+    if (path.isEmpty()) text = doc_->project().model.demoModel ? tr("(demo model)") : tr("(demo wall)");
     else if (probe_.path != path) text = tr("reading…");
     else text = probe_.info ? layoutText(*probe_.info) : probe_.error;
     if (fromFailed && !path.isEmpty()) text = tr("%1 (not loaded): %2").arg(QFileInfo(path).fileName(), text);

@@ -51,3 +51,10 @@ set_target_properties(tst_models PROPERTIES AUTOMOC ON)
 target_compile_definitions(tst_models PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
 add_dependencies(tst_models relievo-cli)
 set_tests_properties(tst_models PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 600 RUN_SERIAL TRUE)
+# The probe editor (issue 12): a synthetic two-view capture driven through the editor's widgets;
+# "Use as probe" == relievo-cli probe build --project == buildProbe; point pairs, painted mask, errors.
+relievo_add_test(tst_probe_editor SOURCES tst_probe_editor.cpp LIBS relievo_ui)
+set_target_properties(tst_probe_editor PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_probe_editor PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
+add_dependencies(tst_probe_editor relievo-cli)
+set_tests_properties(tst_probe_editor PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 300)

@@ -1,0 +1,1281 @@
+#include "ui/ProbeEditor.hpp"
+
+#include "core/Error.hpp"
+#include "core/image/ImageIO.hpp"
+#include "core/probe/Align.hpp"
+#include "core/probe/Panorama.hpp"
+#include "ui/Document.hpp"
+#include "ui/FileDropEdit.hpp"
+#include "ui/JobManager.hpp"
+#include "ui/StatusText.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDateTime>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QDragEnterEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMimeData>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSlider>
+#include <QSpinBox>
+#include <QTabWidget>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+
+namespace relievo::ui {
+
+namespace {
+
+// Linear × 2^ev → sRGB, through a table (no pow per pixel: a 24-megapixel photo re-exposes in
+// tens of milliseconds).
+QImage toneMapped(const Image& img, double ev) {
+    if (img.empty()) return {};
+    constexpr int lutSize = 4096;
+    static const std::vector<uchar> lut = [] {
+        std::vector<uchar> t(lutSize + 1);
+        for (int i = 0; i <= lutSize; ++i) {
+            const double v = double(i) / lutSize;
+            const double e = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+            t[std::size_t(i)] = uchar(std::clamp(e * 255.0 + 0.5, 0.0, 255.0));
+        }
+        return t;
+    }();
+    QImage out(img.width, img.height, QImage::Format_RGB32);
+    const float gain = float(std::exp2(ev)) * lutSize;
+    auto enc = [&](float v) {
+        v = v * gain;
+        if (!(v > 0.0f)) return 0;  // also NaN
+        return int(lut[std::size_t(std::min(v, float(lutSize)))]);
+    };
+    for (int y = 0; y < img.height; ++y) {
+        auto* line = reinterpret_cast<QRgb*>(out.scanLine(y));
+        for (int x = 0; x < img.width; ++x) {
+            const float r = img.at(x, y, 0);
+            const float g = img.channels >= 3 ? img.at(x, y, 1) : r;
+            const float b = img.channels >= 3 ? img.at(x, y, 2) : r;
+            line[x] = qRgb(enc(r), enc(g), enc(b));
+        }
+    }
+    return out;
+}
+
+QImage thumbnailOf(const Image& img) {
+    const QImage full = toneMapped(img, 0.0);
+    return full.scaled(48, 48, Qt::KeepAspectRatio, Qt::SmoothTransformation);
+}
+
+QString formatSeconds(double s) {
+    if (s <= 0) return {};
+    if (s < 1.0 && std::abs(1.0 / s - std::round(1.0 / s)) < 1e-6) return QString("1/%1").arg(std::round(1.0 / s));
+    return QString::number(s, 'g', 8);
+}
+
+std::optional<double> parseSeconds(QString t) {
+    t = t.trimmed();
+    if (t.endsWith('s')) t.chop(1);
+    t = t.trimmed();
+    bool ok = false;
+    double v = 0;
+    if (const int slash = t.indexOf('/'); slash > 0) {
+        bool ok2 = false;
+        const double n = t.left(slash).toDouble(&ok), d = t.mid(slash + 1).toDouble(&ok2);
+        ok = ok && ok2 && d != 0;
+        v = ok ? n / d : 0;
+    } else {
+        v = t.toDouble(&ok);
+    }
+    if (!ok || !std::isfinite(v) || v <= 0) return {};
+    return v;
+}
+
+// A new file per stroke (base-1.png, base-2.png …): every stroke is its own undo step, and undo
+// goes back to the previous file, which is still there.
+QString uniqueMaskName(const QDir& dir, const QString& base) {
+    for (int i = 1;; ++i) {
+        const QString f = dir.filePath(QString("%1-%2.png").arg(base).arg(i));
+        if (!QFileInfo::exists(f)) return f;
+    }
+}
+
+std::int64_t mtimeOf(const std::string& path) {
+    const QFileInfo fi(QString::fromStdString(path));
+    return fi.exists() ? fi.lastModified().toMSecsSinceEpoch() : -1;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// ProbeImageView
+
+ProbeImageView::ProbeImageView(QWidget* parent) : QWidget(parent) {
+    setMouseTracking(true);
+    setMinimumSize(200, 120);
+    setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+}
+
+void ProbeImageView::setImage(const Image& image) {
+    const bool sizeChanged = image.width != image_.width || image.height != image_.height;
+    image_ = image;
+    if (sizeChanged) {
+        zoom_ = 1.0;
+        pan_ = {};
+    }
+    rebuild();
+}
+
+void ProbeImageView::setExposure(double ev) {
+    ev_ = ev;
+    rebuild();
+}
+
+void ProbeImageView::rebuild() {
+    shown_ = toneMapped(image_, ev_);
+    update();
+}
+
+void ProbeImageView::setCircle(std::optional<BallCircle> c) {
+    circle_ = c;
+    update();
+}
+
+void ProbeImageView::setPoints(std::vector<glm::dvec2> points) {
+    points_ = std::move(points);
+    update();
+}
+
+void ProbeImageView::setZoom(double z) {
+    zoom_ = std::clamp(z, 0.25, 32.0);
+    update();
+}
+
+void ProbeImageView::resetZoom() {
+    zoom_ = 1.0;
+    pan_ = {};
+    update();
+}
+
+double ProbeImageView::scale() const {
+    if (image_.empty()) return 1.0;
+    return std::min(double(width()) / image_.width, double(height()) / image_.height) * zoom_;
+}
+
+QPointF ProbeImageView::origin() const {
+    const double s = scale();
+    return QPointF((width() - image_.width * s) / 2.0, (height() - image_.height * s) / 2.0) + pan_;
+}
+
+QPointF ProbeImageView::imageToWidget(glm::dvec2 p) const {
+    const double s = scale();
+    return origin() + QPointF(p.x * s, p.y * s);
+}
+
+glm::dvec2 ProbeImageView::widgetToImage(QPointF p) const {
+    const double s = scale();
+    const QPointF q = (p - origin()) / s;
+    return {q.x(), q.y()};
+}
+
+void ProbeImageView::paintEvent(QPaintEvent*) {
+    QPainter p(this);
+    p.fillRect(rect(), QColor(40, 40, 40));
+    if (shown_.isNull()) return;
+    const double s = scale();
+    const QPointF o = origin();
+    p.drawImage(QRectF(o, QSizeF(image_.width * s, image_.height * s)), shown_);
+    p.setRenderHint(QPainter::Antialiasing);
+    if (circle_) {
+        p.setPen(QPen(QColor(255, 200, 0), 1.5));
+        p.drawEllipse(imageToWidget({circle_->cx, circle_->cy}), circle_->radius * s, circle_->radius * s);
+        p.drawLine(imageToWidget({circle_->cx - 4 / s, circle_->cy}), imageToWidget({circle_->cx + 4 / s, circle_->cy}));
+        p.drawLine(imageToWidget({circle_->cx, circle_->cy - 4 / s}), imageToWidget({circle_->cx, circle_->cy + 4 / s}));
+    }
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+        const QPointF c = imageToWidget(points_[i]);
+        p.setPen(QPen(QColor(0, 255, 255), 1.5));
+        p.drawEllipse(c, 5, 5);
+        p.drawText(c + QPointF(7, -7), QString::number(i + 1));
+    }
+}
+
+void ProbeImageView::mousePressEvent(QMouseEvent* e) {
+    if (image_.empty() || e->button() != Qt::LeftButton) return;
+    const glm::dvec2 q = widgetToImage(e->position());
+    dragStart_ = q;
+    moved_ = false;
+    const double s = scale();
+    if (mode_ == Mode::Circle && circle_) {
+        const double d = std::hypot(q.x - circle_->cx, q.y - circle_->cy);
+        circleStart_ = *circle_;
+        if (std::abs(d - circle_->radius) * s <= 6.0) drag_ = Drag::Radius;
+        else if (d < circle_->radius) drag_ = Drag::Move;
+    } else if (mode_ == Mode::Points) {
+        dragPoint_ = -1;
+        for (std::size_t i = 0; i < points_.size(); ++i)
+            if (std::hypot(points_[i].x - q.x, points_[i].y - q.y) * s <= 6.0) dragPoint_ = int(i);
+        drag_ = dragPoint_ >= 0 ? Drag::Point : Drag::None;
+        if (dragPoint_ < 0) emit clicked(q.x, q.y);
+    } else if (mode_ == Mode::Paint) {
+        drag_ = Drag::Paint;
+        emit painted(q.x, q.y, false);
+    }
+}
+
+void ProbeImageView::mouseMoveEvent(QMouseEvent* e) {
+    if (image_.empty()) return;
+    const glm::dvec2 q = widgetToImage(e->position());
+    emit hovered(q.x, q.y);
+    moved_ = true;
+    switch (drag_) {
+    case Drag::Move:
+        circle_->cx = circleStart_.cx + (q.x - dragStart_.x);
+        circle_->cy = circleStart_.cy + (q.y - dragStart_.y);
+        update();
+        emit circleEdited(*circle_, false);
+        break;
+    case Drag::Radius:
+        circle_->radius = std::max(2.0, std::hypot(q.x - circle_->cx, q.y - circle_->cy));
+        update();
+        emit circleEdited(*circle_, false);
+        break;
+    case Drag::Point:
+        points_[std::size_t(dragPoint_)] = q;
+        update();
+        emit pointDragged(dragPoint_, q.x, q.y, false);
+        break;
+    case Drag::Paint: emit painted(q.x, q.y, false); break;
+    case Drag::None: break;
+    }
+}
+
+void ProbeImageView::mouseReleaseEvent(QMouseEvent* e) {
+    if (e->button() != Qt::LeftButton) return;
+    const glm::dvec2 q = widgetToImage(e->position());
+    const Drag d = drag_;
+    drag_ = Drag::None;
+    if ((d == Drag::Move || d == Drag::Radius) && circle_) emit circleEdited(*circle_, true);
+    else if (d == Drag::Point) emit pointDragged(dragPoint_, q.x, q.y, true);
+    else if (d == Drag::Paint) emit painted(q.x, q.y, true);
+}
+
+void ProbeImageView::wheelEvent(QWheelEvent* e) {
+    if (image_.empty()) return;
+    const QPointF at = e->position();
+    const glm::dvec2 before = widgetToImage(at);
+    setZoom(zoom_ * std::pow(1.0015, e->angleDelta().y()));
+    pan_ += at - imageToWidget(before);  // keep the point under the cursor
+    update();
+    e->accept();
+}
+
+// ---------------------------------------------------------------------------------------------
+// ProbeEditor
+
+ProbeEditor::ProbeEditor(Document* doc, JobManager* jobs, QWidget* parent)
+    : QWidget(parent, Qt::Window), doc_(doc), jobs_(jobs) {
+    setObjectName("probeEditor");
+    setWindowTitle(tr("Build Probe from Photos"));
+    setAcceptDrops(true);
+    resize(1180, 760);
+
+    askOutputPath = [this] {
+        return QFileDialog::getSaveFileName(this, tr("Save probe"), QString(), tr("OpenEXR (*.exr)"));
+    };
+    askMaskPath = [this] { return QFileDialog::getOpenFileName(this, tr("Open blend mask"), QString(), imageFileFilter()); };
+    askExposureFiles = [this] {
+        return QFileDialog::getOpenFileNames(this, tr("Add exposures"), QString(), imageFileFilter());
+    };
+
+    auto* controls = new QWidget;
+    auto* cl = new QVBoxLayout(controls);
+
+    // 1. Brackets.
+    auto* bracket = new QGroupBox(tr("1. Brackets"));
+    auto* bl = new QVBoxLayout(bracket);
+    tabs_ = new QTabWidget;
+    tabs_->setObjectName("viewTabs");
+    for (int v = 0; v < 2; ++v) {
+        auto* page = new QWidget;
+        auto* pl = new QVBoxLayout(page);
+        auto* t = new QTableWidget(0, 3);
+        t->setObjectName(QString("exposures%1").arg(v + 1));
+        t->setHorizontalHeaderLabels({tr("File"), tr("Time (s)"), tr("EXIF")});
+        t->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+        t->setIconSize(QSize(48, 48));
+        t->setSelectionBehavior(QAbstractItemView::SelectRows);
+        t->setToolTip(tr("The bracket of this view. Type a time in seconds (1/60 or 0.0167) for every exposure, or leave "
+                         "every time empty to use the files' EXIF exposure times"));
+        t->setMinimumHeight(160);
+        connect(t, &QTableWidget::itemChanged, this, [this, v](QTableWidgetItem* it) {
+            if (it->column() == 1) timesEdited(v);
+        });
+        tables_[std::size_t(v)] = t;
+        pl->addWidget(t);
+        auto* row = new QHBoxLayout;
+        auto* add = new QPushButton(tr("Add…"));
+        add->setObjectName(QString("addExposures%1").arg(v + 1));
+        auto* remove = new QPushButton(tr("Remove"));
+        auto* up = new QPushButton(tr("Up"));
+        auto* down = new QPushButton(tr("Down"));
+        connect(add, &QPushButton::clicked, this, [this, v] { addFiles(v, askExposureFiles()); });
+        connect(remove, &QPushButton::clicked, this, [this, v] { removeRows(v); });
+        connect(up, &QPushButton::clicked, this, [this, v] { moveRows(v, -1); });
+        connect(down, &QPushButton::clicked, this, [this, v] { moveRows(v, +1); });
+        for (auto* b : {add, remove, up, down}) row->addWidget(b);
+        pl->addLayout(row);
+        tabs_->addTab(page, tr("View %1").arg(v + 1));
+    }
+    connect(tabs_, &QTabWidget::currentChanged, this, [this] { updateView(); });
+    bl->addWidget(tabs_);
+    auto* form = new QFormLayout;
+    response_ = new QComboBox;
+    response_->setObjectName("probeResponse");
+    response_->addItems({tr("Auto"), tr("Linear"), tr("Recover"), tr("Load file…")});
+    response_->setToolTip(tr("Auto: recover the camera response for 8-bit photos, linear otherwise"));
+    connect(response_, &QComboBox::activated, this, [this](int i) {
+        std::string r = i == 0 ? "auto" : i == 1 ? "linear" : "recover";
+        if (i == 3) {
+            const QString f = QFileDialog::getOpenFileName(this, tr("Open response curve"), QString(), tr("Response curves (*.json)"));
+            if (f.isEmpty()) return refresh();
+            r = QFileInfo(f).absoluteFilePath().toStdString();
+        }
+        editBuild(tr("Probe response"), [r](ProbeBuildInputs& b) { b.response = r; });
+    });
+    form->addRow(tr("Response"), response_);
+    alignExposures_ = new QCheckBox(tr("Align exposures"));
+    alignExposures_->setObjectName("probeAlignExposures");
+    connect(alignExposures_, &QCheckBox::toggled, this,
+            [this](bool on) { editBuild(tr("Align exposures"), [on](ProbeBuildInputs& b) { b.alignExposures = on; }); });
+    form->addRow(QString(), alignExposures_);
+    width_ = new QSpinBox;
+    width_->setObjectName("probeWidth");
+    width_->setRange(64, 8192);
+    width_->setSingleStep(64);
+    width_->setToolTip(tr("The lat-long probe's width (its height is half)"));
+    connect(width_, &QSpinBox::editingFinished, this, [this] {
+        const int w = width_->value() / 2 * 2;
+        editBuild(tr("Probe width"), [w](ProbeBuildInputs& b) { b.width = w; });
+    });
+    form->addRow(tr("Width"), width_);
+    bl->addLayout(form);
+    cl->addWidget(bracket);
+
+    // 2–4. Merge, circle, unwrap.
+    auto* mergeBox = new QGroupBox(tr("2–4. Merge, ball circle, unwrap"));
+    auto* ml = new QVBoxLayout(mergeBox);
+    mergeButton_ = new QPushButton(tr("Merge View"));
+    mergeButton_->setObjectName("probeMerge");
+    mergeButton_->setToolTip(tr("Merge the current view's bracket, fit the ball's circle (drag it to adjust) and unwrap it"));
+    connect(mergeButton_, &QPushButton::clicked, this, &ProbeEditor::merge);
+    ml->addWidget(mergeButton_);
+    auto* refit = new QPushButton(tr("Refit Circle"));
+    refit->setObjectName("probeRefit");
+    connect(refit, &QPushButton::clicked, this, [this] {
+        const int v = currentView();
+        if (job_ || !merged_[std::size_t(v)]) return;
+        const Image hdr = merged_[std::size_t(v)]->hdr;
+        const int id = jobs_->start<BallCircle>(
+            tr("Fit ball circle"), [hdr](Progress&) { return fitBallCircle(hdr); },
+            [this, alive = alive_, v](BallCircle c) {
+                if (!*alive) return;
+                jobEnded();
+                editBuild(tr("Fit ball circle"), [v, c](ProbeBuildInputs& b) { b.views[std::size_t(v)].circle = c; });
+            },
+            [this, alive = alive_](QString message) {
+                if (!*alive) return;
+                jobEnded();
+                setError(studioErrorText(message));
+            },
+            [this, alive = alive_] {
+                if (*alive) jobEnded();
+            });
+        startJob(id, tr("Fit circle"));
+    });
+    ml->addWidget(refit);
+    cl->addWidget(mergeBox);
+
+    // 5. Align.
+    auto* alignBox = new QGroupBox(tr("5. Align the views"));
+    auto* al = new QFormLayout(alignBox);
+    alignMode_ = new QComboBox;
+    alignMode_->setObjectName("probeAlignMode");
+    alignMode_->addItems({tr("Automatic"), tr("Point pairs")});
+    alignMode_->setToolTip(tr("Point pairs: click a feature in view 1's lat-long, then the same in view 2's (two pairs at least)"));
+    connect(alignMode_, &QComboBox::activated, this, [this](int i) {
+        editBuild(i == 0 ? tr("Automatic alignment") : tr("Align by point pairs"),
+                  [i](ProbeBuildInputs& b) { b.automaticAlignment = i == 0; });
+    });
+    al->addRow(tr("Alignment"), alignMode_);
+    clearPairs_ = new QPushButton(tr("Clear Pairs"));
+    connect(clearPairs_, &QPushButton::clicked, this, [this] {
+        pendingA_.reset();
+        editBuild(tr("Clear point pairs"), [](ProbeBuildInputs& b) { b.pairs.clear(); });
+    });
+    al->addRow(QString(), clearPairs_);
+    pairInfo_ = new QLabel;
+    pairInfo_->setObjectName("probePairInfo");
+    pairInfo_->setWordWrap(true);
+    al->addRow(pairInfo_);
+    cl->addWidget(alignBox);
+
+    // 6. Mask.
+    auto* maskBox = new QGroupBox(tr("6. Blend mask"));
+    auto* mk = new QFormLayout(maskBox);
+    maskMode_ = new QComboBox;
+    maskMode_->setObjectName("probeMaskMode");
+    maskMode_->addItems({tr("Proposed"), tr("From file…"), tr("Painted")});
+    maskMode_->setToolTip(tr("C: 1 takes view 1, 0 takes view 2. Painted: paint on the Mask view; saved as a PNG next to the project"));
+    connect(maskMode_, &QComboBox::activated, this, [this](int i) {
+        if (i == 0) {
+            mask_ = {};
+            editBuild(tr("Proposed blend mask"), [](ProbeBuildInputs& b) { b.maskPath.clear(); });
+        } else if (i == 1) {
+            const QString f = askMaskPath();
+            if (f.isEmpty()) return refresh();
+            const std::string path = QFileInfo(f).absoluteFilePath().toStdString();
+            mask_ = {};
+            editBuild(tr("Blend mask from file"), [path](ProbeBuildInputs& b) { b.maskPath = path; });
+        } else {
+            mask_ = startingMask();
+            maskFrom_ = buildInputs().maskPath;
+            if (mask_.empty()) {
+                setError(tr("Build the probe (or unwrap both views) before painting its mask"));
+                return refresh();
+            }
+            showStage(Stage::Mask);
+        }
+        updateView();
+    });
+    mk->addRow(tr("Mask"), maskMode_);
+    brushRadius_ = new QDoubleSpinBox;
+    brushRadius_->setObjectName("brushRadius");
+    brushRadius_->setRange(1, 500);
+    brushRadius_->setValue(12);
+    brushRadius_->setSuffix(tr(" px"));
+    brushHardness_ = new QDoubleSpinBox;
+    brushHardness_->setObjectName("brushHardness");
+    brushHardness_->setRange(0, 1);
+    brushHardness_->setSingleStep(0.1);
+    brushHardness_->setValue(0.5);
+    brushTarget_ = new QComboBox;
+    brushTarget_->setObjectName("brushTarget");
+    brushTarget_->addItems({tr("Toward 1 (view 1)"), tr("Toward 0 (view 2)")});
+    mk->addRow(tr("Brush radius"), brushRadius_);
+    mk->addRow(tr("Hardness"), brushHardness_);
+    mk->addRow(tr("Paint"), brushTarget_);
+    connect(brushRadius_, &QDoubleSpinBox::valueChanged, this, [this](double r) { view_->setBrushRadius(r); });
+    cl->addWidget(maskBox);
+
+    // 7. Build and use.
+    auto* useBox = new QGroupBox(tr("7. Build and use"));
+    auto* ul = new QVBoxLayout(useBox);
+    buildButton_ = new QPushButton(tr("Build Probe"));
+    buildButton_->setObjectName("probeBuild");
+    connect(buildButton_, &QPushButton::clicked, this, &ProbeEditor::build);
+    useButton_ = new QPushButton(tr("Use as Probe"));
+    useButton_->setObjectName("probeUse");
+    useButton_->setToolTip(tr("Write the probe (EXR) and light the model with it"));
+    connect(useButton_, &QPushButton::clicked, this, &ProbeEditor::useAsProbe);
+    cancelButton_ = new QPushButton(tr("Cancel"));
+    cancelButton_->setObjectName("probeCancel");
+    cancelButton_->setEnabled(false);
+    connect(cancelButton_, &QPushButton::clicked, this, &ProbeEditor::cancel);
+    progress_ = new QProgressBar;
+    progress_->setRange(0, 1000);
+    progress_->setValue(0);
+    for (QWidget* w : std::initializer_list<QWidget*>{buildButton_, useButton_, cancelButton_, progress_}) ul->addWidget(w);
+    cl->addWidget(useBox);
+    cl->addStretch();
+
+    auto* scroll = new QScrollArea;
+    scroll->setWidget(controls);
+    scroll->setWidgetResizable(true);
+    scroll->setMinimumWidth(430);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+
+    // Right: the image, its controls and the pair views.
+    auto* right = new QWidget;
+    auto* rl = new QVBoxLayout(right);
+    auto* top = new QHBoxLayout;
+    stage_ = new QComboBox;
+    stage_->setObjectName("probeStage");
+    stage_->addItems({tr("Merged photo"), tr("Unwrapped (lat-long)"), tr("Blend mask"), tr("Probe")});
+    connect(stage_, &QComboBox::activated, this, [this] { updateView(); });
+    top->addWidget(stage_);
+    top->addWidget(new QLabel(tr("Exposure")));
+    ev_ = new QSlider(Qt::Horizontal);
+    ev_->setObjectName("probeExposure");
+    ev_->setRange(-120, 120);  // tenths of EV
+    ev_->setValue(0);
+    evLabel_ = new QLabel("0.0 EV");
+    connect(ev_, &QSlider::valueChanged, this, [this](int v) {
+        evLabel_->setText(QString("%1 EV").arg(v / 10.0, 0, 'f', 1));
+        view_->setExposure(v / 10.0);
+        for (auto* p : pairViews_) p->setExposure(v / 10.0);
+    });
+    top->addWidget(ev_, 1);
+    top->addWidget(evLabel_);
+    rl->addLayout(top);
+    view_ = new ProbeImageView;
+    view_->setObjectName("probeImage");
+    rl->addWidget(view_, 3);
+    readout_ = new QLabel;
+    readout_->setObjectName("probeReadout");
+    info_ = new QLabel;
+    info_->setObjectName("probeInfo");
+    info_->setWordWrap(true);
+    rl->addWidget(readout_);
+    rl->addWidget(info_);
+    auto* pairs = new QHBoxLayout;
+    for (int v = 0; v < 2; ++v) {
+        auto* pv = new ProbeImageView;
+        pv->setObjectName(QString("pairView%1").arg(v + 1));
+        pv->setMode(ProbeImageView::Mode::Points);
+        pv->setToolTip(tr("View %1 unwrapped in its own frame: click features here for point pairs; wheel zooms, drag a point to adjust").arg(v + 1));
+        pairViews_[std::size_t(v)] = pv;
+        pairs->addWidget(pv);
+        connect(pv, &ProbeImageView::hovered, this, [this, v](double x, double y) {
+            const Image& img = unwrapped_[std::size_t(v)];
+            const int ix = int(std::floor(x)), iy = int(std::floor(y));
+            if (ix >= 0 && iy >= 0 && ix < img.width && iy < img.height)
+                readout_->setText(QString("view %1 lat-long (%2, %3): %4 %5 %6").arg(v + 1).arg(ix).arg(iy)
+                                      .arg(img.at(ix, iy, 0), 0, 'g', 5).arg(img.at(ix, iy, 1), 0, 'g', 5).arg(img.at(ix, iy, 2), 0, 'g', 5));
+        });
+        connect(pv, &ProbeImageView::clicked, this, [this, v](double x, double y) {
+            const ProbeBuildInputs& b = buildInputs();
+            if (b.automaticAlignment) return;
+            const int w = b.width, h = b.width / 2;
+            x = std::clamp(x, 0.0, double(w));
+            y = std::clamp(y, 0.0, double(h));
+            if (v == 0) {
+                pendingA_ = glm::dvec2(x, y);
+                updatePairs();
+            } else if (pendingA_) {
+                const PointPair pair{*pendingA_, {x, y}};
+                pendingA_.reset();
+                editBuild(tr("Add point pair"), [pair](ProbeBuildInputs& b) { b.pairs.push_back(pair); });
+            }
+        });
+        connect(pv, &ProbeImageView::pointDragged, this, [this, v](int i, double x, double y, bool finished) {
+            if (!finished) return;
+            const ProbeBuildInputs& b = buildInputs();
+            if (i < 0 || std::size_t(i) >= b.pairs.size()) return updatePairs();  // the pending point
+            const glm::dvec2 p(std::clamp(x, 0.0, double(b.width)), std::clamp(y, 0.0, double(b.width / 2)));
+            editBuild(tr("Move point pair"), [v, i, p](ProbeBuildInputs& bb) {
+                (v == 0 ? bb.pairs[std::size_t(i)].a : bb.pairs[std::size_t(i)].b) = p;
+            });
+        });
+    }
+    rl->addLayout(pairs, 2);
+    auto* fit = new QPushButton(tr("Reset Zoom"));
+    fit->setObjectName("probeResetZoom");
+    fit->setToolTip(tr("Show the whole images again (the wheel zooms about the cursor)"));
+    connect(fit, &QPushButton::clicked, this, [this] {
+        view_->resetZoom();
+        for (auto* p : pairViews_) p->resetZoom();
+    });
+    rl->addWidget(fit, 0, Qt::AlignLeft);
+    error_ = new QLabel;
+    error_->setObjectName("probeError");
+    error_->setWordWrap(true);
+    error_->setStyleSheet("color: #d33;");
+    note_ = new QLabel;
+    note_->setObjectName("probeNote");
+    note_->setWordWrap(true);
+    rl->addWidget(error_);
+    rl->addWidget(note_);
+
+    auto* layout = new QHBoxLayout(this);
+    layout->addWidget(scroll);
+    layout->addWidget(right, 1);
+
+    connect(view_, &ProbeImageView::hovered, this, [this](double x, double y) {
+        const Image& img = view_->image();
+        const int ix = int(std::floor(x)), iy = int(std::floor(y));
+        if (ix < 0 || iy < 0 || ix >= img.width || iy >= img.height) return readout_->clear();
+        QString v;
+        for (int c = 0; c < std::min(img.channels, 3); ++c) v += QString(" %1").arg(img.at(ix, iy, c), 0, 'g', 5);
+        readout_->setText(QString("(%1, %2) linear%3").arg(ix).arg(iy).arg(v));
+    });
+    connect(view_, &ProbeImageView::circleEdited, this, [this](const BallCircle& c, bool finished) {
+        if (!finished) return;
+        const int v = currentView();
+        editBuild(tr("Move ball circle"), [v, c](ProbeBuildInputs& b) { b.views[std::size_t(v)].circle = c; });
+    });
+    connect(view_, &ProbeImageView::painted, this, &ProbeEditor::paintMask);
+
+    connect(doc_, &Document::changed, this, [this](const ChangeSet& cs) {
+        if (cs.has(Param::ProbeBuild)) refresh();
+    });
+    connect(doc_, &Document::filePathChanged, this, [this] {
+        // Another project (Open, New): what was built from other inputs goes; Save As keeps it.
+        if (result_) {
+            ProbeBuildInputs a = resultInputs_ ? *resultInputs_ : ProbeBuildInputs(), c = buildInputs();
+            a.output = c.output;
+            if (!resultInputs_ || !(a == c)) {
+                result_.reset();
+                resultInputs_.reset();
+            }
+        }
+        cachedChecked_ = false;
+        if (isVisible()) loadCachedOutput();
+        updateView();
+    });
+    connect(jobs_, &JobManager::jobProgress, this, [this](int id, double f) {
+        if (id == job_) progress_->setValue(int(f * 1000));
+    });
+    refresh();
+}
+
+ProbeEditor::~ProbeEditor() {
+    *alive_ = false;  // jobs that finish later find no editor
+    if (job_) jobs_->cancel(job_);
+}
+
+const ProbeBuildInputs& ProbeEditor::buildInputs() const { return doc_->project().probe.build; }
+
+void ProbeEditor::editBuild(const QString& text, const std::function<void(ProbeBuildInputs&)>& change) {
+    doc_->edit(text, [&](Project& p) { change(p.probe.build); });
+}
+
+int ProbeEditor::currentView() const { return tabs_->currentIndex(); }
+void ProbeEditor::setCurrentView(int v) { tabs_->setCurrentIndex(v); }
+
+QString ProbeEditor::errorText() const { return error_->text(); }
+QString ProbeEditor::noteText() const { return note_->text(); }
+void ProbeEditor::setError(const QString& m) { error_->setText(m); }
+void ProbeEditor::setNote(const QString& m) { note_->setText(m); }
+
+void ProbeEditor::showStage(Stage s) {
+    stage_->setCurrentIndex(int(s));
+    updateView();
+}
+
+void ProbeEditor::refresh() {
+    const ProbeBuildInputs& b = buildInputs();
+    for (int v = 0; v < 2; ++v) refreshTable(v);
+    {
+        const QSignalBlocker b1(response_), b2(alignExposures_), b3(width_), b4(alignMode_), b5(maskMode_);
+        response_->setCurrentIndex(b.response == "auto" ? 0 : b.response == "linear" ? 1 : b.response == "recover" ? 2 : 3);
+        response_->setItemText(3, response_->currentIndex() == 3 ? QFileInfo(QString::fromStdString(b.response)).fileName() : tr("Load file…"));
+        alignExposures_->setChecked(b.alignExposures);
+        width_->setValue(b.width);
+        alignMode_->setCurrentIndex(b.automaticAlignment ? 0 : 1);
+        if (!b.maskPath.empty()) maskMode_->setCurrentIndex(maskMode_->currentIndex() == 2 ? 2 : 1);
+        else if (maskMode_->currentIndex() == 1 || (maskMode_->currentIndex() == 2 && mask_.empty())) maskMode_->setCurrentIndex(0);
+    }
+    // Merges of other files, times or response are stale, and so are their unwraps.
+    for (int v = 0; v < 2; ++v)
+        if (merged_[std::size_t(v)] && (!mergedFrom_[std::size_t(v)] || *mergedFrom_[std::size_t(v)] != mergeKey(v))) {
+            merged_[std::size_t(v)].reset();
+            mergedFrom_[std::size_t(v)].reset();
+            unwrapped_[std::size_t(v)] = {};
+        }
+    // A painted mask follows lighting.build.maskPath (undo of a stroke goes back to the last file).
+    if (!mask_.empty() && maskFrom_ != b.maskPath) {
+        mask_ = {};
+        maskFrom_.clear();
+        if (!b.maskPath.empty() && maskMode_->currentIndex() == 2) {
+            mask_ = startingMask();
+            maskFrom_ = b.maskPath;
+        }
+    }
+    // Unwraps made with another circle or width are stale.
+    for (int v = 0; v < 2; ++v) {
+        const auto& c = b.views[std::size_t(v)].circle;
+        const Image& u = unwrapped_[std::size_t(v)];
+        if (!u.empty() && (u.width != b.width || !c || !unwrappedCircle_[std::size_t(v)] ||
+                           c->cx != unwrappedCircle_[std::size_t(v)]->cx || c->cy != unwrappedCircle_[std::size_t(v)]->cy ||
+                           c->radius != unwrappedCircle_[std::size_t(v)]->radius)) {
+            unwrapped_[std::size_t(v)] = {};
+        }
+    }
+    updatePairs();
+    updateView();
+    maybeUnwrap();
+}
+
+ProbeEditor::MergeKey ProbeEditor::mergeKey(int v) const {
+    const ProbeBuildInputs& b = buildInputs();
+    const ProbeViewInputs& view = b.views[std::size_t(v)];
+    return {view.exposures, view.times, b.response, b.alignExposures};
+}
+
+void ProbeEditor::maybeUnwrap() {
+    if (job_) return;
+    for (int v = 0; v < 2; ++v)
+        if (merged_[std::size_t(v)] && buildInputs().views[std::size_t(v)].circle && unwrapped_[std::size_t(v)].empty()) return unwrap(v);
+}
+
+void ProbeEditor::refreshTable(int v) {
+    QTableWidget* t = tables_[std::size_t(v)];
+    const ProbeViewInputs& view = buildInputs().views[std::size_t(v)];
+    const QSignalBlocker block(t);
+    t->setRowCount(int(view.exposures.size()));
+    for (std::size_t i = 0; i < view.exposures.size(); ++i) {
+        const QString path = QString::fromStdString(view.exposures[i]);
+        auto* name = new QTableWidgetItem(QFileInfo(path).fileName());
+        name->setToolTip(path);
+        name->setFlags(name->flags() & ~Qt::ItemIsEditable);
+        auto* time = new QTableWidgetItem(view.times.empty() ? QString() : formatSeconds(view.times[i]));
+        auto* exif = new QTableWidgetItem;
+        exif->setFlags(exif->flags() & ~Qt::ItemIsEditable);
+        if (auto it = thumbs_.find(path); it != thumbs_.end()) {
+            name->setIcon(QIcon(QPixmap::fromImage(it->second.icon)));
+            exif->setText(it->second.exifSeconds > 0 ? formatSeconds(it->second.exifSeconds) : tr("none"));
+            if (!it->second.problem.isEmpty()) exif->setToolTip(it->second.problem);
+        }
+        t->setItem(int(i), 0, name);
+        t->setItem(int(i), 1, time);
+        t->setItem(int(i), 2, exif);
+        t->setRowHeight(int(i), 52);
+    }
+}
+
+void ProbeEditor::timesEdited(int v) {
+    QTableWidget* t = tables_[std::size_t(v)];
+    std::vector<double> times;
+    int empty = 0;
+    for (int r = 0; r < t->rowCount(); ++r) {
+        const QString text = t->item(r, 1) ? t->item(r, 1)->text().trimmed() : QString();
+        if (text.isEmpty()) {
+            ++empty;
+            continue;
+        }
+        const auto s = parseSeconds(text);
+        if (!s) return setError(tr("View %1, %2: '%3' is not an exposure time in seconds (e.g. 1/60 or 0.5)")
+                                    .arg(v + 1).arg(t->item(r, 0)->text(), text));
+        times.push_back(*s);
+    }
+    if (empty != 0 && empty != t->rowCount()) {
+        setNote(tr("View %1: type a time for every exposure (or none, to use EXIF)").arg(v + 1));
+        return;
+    }
+    setError({});
+    editBuild(tr("Exposure times"), [v, times](ProbeBuildInputs& b) { b.views[std::size_t(v)].times = times; });
+}
+
+void ProbeEditor::addFiles(int v, const QStringList& files) {
+    if (files.isEmpty()) return;
+    std::vector<std::string> add;
+    for (const QString& f : files) add.push_back(QFileInfo(f).absoluteFilePath().toStdString());
+    editBuild(tr("Add exposures"), [v, add](ProbeBuildInputs& b) {
+        ProbeViewInputs& view = b.views[std::size_t(v)];
+        view.exposures.insert(view.exposures.end(), add.begin(), add.end());
+        view.times.clear();  // times follow the files: typed again, or from EXIF
+        view.circle.reset();
+    });
+    readThumbnails(files);
+}
+
+void ProbeEditor::removeRows(int v) {
+    QTableWidget* t = tables_[std::size_t(v)];
+    std::vector<int> rows;
+    for (const QModelIndex& i : t->selectionModel()->selectedRows()) rows.push_back(i.row());
+    if (rows.empty()) return;
+    std::sort(rows.rbegin(), rows.rend());
+    editBuild(tr("Remove exposures"), [v, rows](ProbeBuildInputs& b) {
+        ProbeViewInputs& view = b.views[std::size_t(v)];
+        for (int r : rows) {
+            if (std::size_t(r) >= view.exposures.size()) continue;
+            view.exposures.erase(view.exposures.begin() + r);
+            if (std::size_t(r) < view.times.size()) view.times.erase(view.times.begin() + r);
+        }
+        view.circle.reset();
+    });
+}
+
+void ProbeEditor::moveRows(int v, int delta) {
+    QTableWidget* t = tables_[std::size_t(v)];
+    const int r = t->currentRow(), to = r + delta;
+    if (r < 0 || to < 0 || to >= t->rowCount()) return;
+    editBuild(tr("Reorder exposures"), [v, r, to](ProbeBuildInputs& b) {
+        ProbeViewInputs& view = b.views[std::size_t(v)];
+        std::swap(view.exposures[std::size_t(r)], view.exposures[std::size_t(to)]);
+        if (view.times.size() == view.exposures.size()) std::swap(view.times[std::size_t(r)], view.times[std::size_t(to)]);
+    });
+    t->setCurrentCell(to, 0);
+}
+
+void ProbeEditor::readThumbnails(const QStringList& files) {
+    struct Read {
+        std::vector<std::pair<QString, Thumb>> thumbs;
+    };
+    std::vector<std::string> paths;
+    for (const QString& f : files) paths.push_back(QFileInfo(f).absoluteFilePath().toStdString());
+    jobs_->start<Read>(
+        tr("Read exposures"),
+        [paths](Progress& progress) {
+            Read r;
+            for (std::size_t i = 0; i < paths.size(); ++i) {
+                if (progress.cancelled()) throw Cancelled();
+                Thumb t;
+                try {
+                    const ExposureImage e = readExposure(paths[i]);
+                    t.exifSeconds = e.exposure.seconds;
+                    t.icon = thumbnailOf(e.image);
+                } catch (const std::exception& ex) {
+                    t.problem = QString::fromStdString(ex.what());
+                    try {
+                        t.icon = thumbnailOf(readExposure(paths[i], 1.0).image);
+                    } catch (const std::exception&) {
+                    }
+                }
+                r.thumbs.emplace_back(QString::fromStdString(paths[i]), std::move(t));
+                progress.report(double(i + 1) / double(paths.size()));
+            }
+            return r;
+        },
+        [this, alive = alive_](Read r) {
+            if (!*alive) return;
+            for (auto& [p, t] : r.thumbs) thumbs_[p] = std::move(t);
+            for (int v = 0; v < 2; ++v) refreshTable(v);
+        });
+}
+
+void ProbeEditor::startJob(int id, const QString& label) {
+    job_ = id;
+    progress_->setValue(0);
+    progress_->setFormat(label + " %p%");
+    cancelButton_->setEnabled(true);
+    for (QPushButton* b : {mergeButton_, buildButton_, useButton_}) b->setEnabled(false);
+}
+
+void ProbeEditor::jobEnded() {
+    job_ = 0;
+    cancelButton_->setEnabled(false);
+    for (QPushButton* b : {mergeButton_, buildButton_, useButton_}) b->setEnabled(true);
+}
+
+void ProbeEditor::cancel() {
+    if (job_) jobs_->cancel(job_);
+}
+
+void ProbeEditor::merge() {
+    if (job_) return;
+    const int v = currentView();
+    const ProbeBuildInputs b = buildInputs();
+    const ProbeViewInputs view = b.views[std::size_t(v)];
+    if (view.exposures.size() < 2) return setError(tr("View %1: add at least two exposures").arg(v + 1));
+    if (!view.times.empty() && view.times.size() != view.exposures.size())
+        return setError(tr("View %1: type a time for every exposure (or none)").arg(v + 1));
+    setError({});
+    struct Merged {
+        MergeResult merge;
+        std::optional<BallCircle> fitted;
+        QString fitProblem;
+    };
+    const std::string firstView0 = b.views[0].exposures.empty() ? std::string() : b.views[0].exposures.front();
+    const int id = jobs_->start<Merged>(
+        tr("Merge view %1").arg(v + 1),
+        [view, b, v](Progress& progress) {
+            auto read = [&b](const ProbeViewInputs& in) {
+                std::vector<ExposureImage> series;
+                for (std::size_t i = 0; i < in.exposures.size(); ++i)
+                    series.push_back(readExposure(in.exposures[i], in.times.empty() ? std::optional<double>() : in.times[i]));
+                if (b.alignExposures) alignExposures(series);
+                return series;
+            };
+            std::vector<ExposureImage> series = read(view);
+            progress.report(0.2);
+            // As buildProbe: the response is decided, and recovered, from view 1 (one camera).
+            std::vector<ExposureImage> first;
+            if (v == 1 && b.views[0].exposures.size() >= 2 && (b.response == "auto" || b.response == "recover")) first = read(b.views[0]);
+            const std::vector<ExposureImage>& decider = first.empty() ? series : first;
+            std::optional<ResponseCurve> curve;
+            const bool eightBit = !decider.front().linear && decider.front().bitsPerChannel <= 8;
+            if (b.response == "recover" || (b.response == "auto" && eightBit)) curve = recoverResponse(decider);
+            else if (b.response != "linear" && b.response != "auto") curve = loadResponse(b.response);
+            Merged m;
+            m.merge = mergeExposures(series, curve ? &*curve : nullptr, &progress);
+            try {
+                m.fitted = fitBallCircle(m.merge.hdr);
+            } catch (const std::exception& e) {
+                m.fitProblem = QString::fromStdString(e.what());
+            }
+            return m;
+        },
+        [this, alive = alive_, v, key = mergeKey(v)](Merged m) {
+            if (!*alive) return;
+            jobEnded();
+            merged_[std::size_t(v)] = std::move(m.merge);
+            mergedFrom_[std::size_t(v)] = key;
+            unwrapped_[std::size_t(v)] = {};
+            const MergeResult& mr = *merged_[std::size_t(v)];
+            QString info = tr("View %1 merged: %2×%3, %4 clipped pixels").arg(v + 1).arg(mr.hdr.width).arg(mr.hdr.height).arg(mr.clippedPixels);
+            for (const std::string& w : mr.warnings) info += "\n" + QString::fromStdString(w);
+            if (!m.fitProblem.isEmpty()) info += "\n" + tr("circle: %1 — drag one on the photo").arg(m.fitProblem);
+            info_->setText(info);
+            showStage(Stage::Merged);
+            const auto& circle = buildInputs().views[std::size_t(v)].circle;
+            if (!circle && m.fitted) {
+                const BallCircle c = *m.fitted;
+                editBuild(tr("Fit ball circle"), [v, c](ProbeBuildInputs& b) { b.views[std::size_t(v)].circle = c; });
+            } else if (!circle) {
+                // No fit: an inscribed circle to drag from.
+                BallCircle c{mr.hdr.width / 2.0, mr.hdr.height / 2.0, std::min(mr.hdr.width, mr.hdr.height) / 2.0 - 1};
+                editBuild(tr("Ball circle"), [v, c](ProbeBuildInputs& b) { b.views[std::size_t(v)].circle = c; });
+            }
+            updateView();
+            maybeUnwrap();
+        },
+        [this, alive = alive_, v](QString message) {
+            if (!*alive) return;
+            jobEnded();
+            setError(tr("Merge of view %1 failed: %2").arg(v + 1).arg(studioErrorText(message)));
+        },
+        [this, alive = alive_]() {
+            if (!*alive) return;
+            jobEnded();
+            setNote(tr("Merge cancelled"));
+        });
+    startJob(id, tr("Merge"));
+}
+
+void ProbeEditor::unwrap(int v) {
+    if (job_ || !merged_[std::size_t(v)]) return;
+    const ProbeBuildInputs& b = buildInputs();
+    if (!b.views[std::size_t(v)].circle) return;
+    const Image hdr = merged_[std::size_t(v)]->hdr;
+    PanoramaOptions o;
+    o.width = b.width;
+    o.height = b.width / 2;
+    o.circle = b.views[std::size_t(v)].circle;
+    const std::optional<BallCircle> circle = o.circle;
+    const int id = jobs_->start<Image>(
+        tr("Unwrap view %1").arg(v + 1),
+        [hdr, o](Progress& progress) { return convertPanorama(hdr, PanoramaFormat::Ball, PanoramaFormat::LatLong, o, &progress); },
+        [this, alive = alive_, v, circle](Image img) {
+            if (!*alive) return;
+            jobEnded();
+            unwrapped_[std::size_t(v)] = std::move(img);
+            unwrappedCircle_[std::size_t(v)] = circle;
+            updatePairs();
+            updateView();
+            maybeUnwrap();
+        },
+        [this, alive = alive_, v](QString message) {
+            if (!*alive) return;
+            jobEnded();
+            setError(tr("Unwrap of view %1 failed: %2").arg(v + 1).arg(studioErrorText(message)));
+        },
+        [this, alive = alive_] {
+            if (*alive) jobEnded();
+        });
+    startJob(id, tr("Unwrap"));
+}
+
+void ProbeEditor::updatePairs() {
+    const ProbeBuildInputs& b = buildInputs();
+    for (int v = 0; v < 2; ++v) {
+        ProbeImageView* pv = pairViews_[std::size_t(v)];
+        if (pv->image().width != unwrapped_[std::size_t(v)].width || pv->image().pixels != unwrapped_[std::size_t(v)].pixels)
+            pv->setImage(unwrapped_[std::size_t(v)]);
+        std::vector<glm::dvec2> pts;
+        for (const PointPair& p : b.pairs) pts.push_back(v == 0 ? p.a : p.b);
+        if (v == 0 && pendingA_) pts.push_back(*pendingA_);
+        pv->setPoints(pts);
+        pv->setMode(b.automaticAlignment ? ProbeImageView::Mode::None : ProbeImageView::Mode::Points);
+    }
+    pairRotation_.reset();
+    QString text;
+    if (b.automaticAlignment) {
+        text = result_ && resultInputs_ ? tr("Automatic: %1 inliers, residual rms %2°, max %3°")
+                                              .arg(result_->rotation.inliers)
+                                              .arg(result_->rotation.rmsResidualDegrees, 0, 'f', 3)
+                                              .arg(result_->rotation.maxResidualDegrees, 0, 'f', 3)
+                                        : tr("Automatic (SIFT + RANSAC) when the probe is built");
+    } else if (b.pairs.size() < 2) {
+        text = tr("%1 pair(s): click a feature in view 1, then the same feature in view 2 (two pairs at least)").arg(b.pairs.size());
+        if (pendingA_) text += tr(" — now click it in view 2");
+    } else {
+        try {
+            pairRotation_ = rotationFromPairs(b.pairs, b.width, b.width / 2);
+            text = tr("%1 pairs: residual rms %2°, max %3° (%4 used)")
+                       .arg(b.pairs.size())
+                       .arg(pairRotation_->rmsResidualDegrees, 0, 'f', 3)
+                       .arg(pairRotation_->maxResidualDegrees, 0, 'f', 3)
+                       .arg(pairRotation_->inliers);
+        } catch (const std::exception& e) {
+            text = studioErrorText(QString::fromStdString(e.what()));
+        }
+        if (pendingA_) text += tr(" — now click it in view 2");
+    }
+    pairInfo_->setText(text);
+}
+
+void ProbeEditor::updateView() {
+    const int v = currentView();
+    const Stage s = Stage(stage_->currentIndex());
+    const ProbeBuildInputs& b = buildInputs();
+    static const Image none;
+    const Image* img = &none;
+    std::optional<BallCircle> circle;
+    ProbeImageView::Mode mode = ProbeImageView::Mode::None;
+    switch (s) {
+    case Stage::Merged:
+        if (merged_[std::size_t(v)]) img = &merged_[std::size_t(v)]->hdr;
+        else if (result_ && !result_->merged[std::size_t(v)].empty()) img = &result_->merged[std::size_t(v)];
+        circle = b.views[std::size_t(v)].circle;
+        mode = ProbeImageView::Mode::Circle;
+        break;
+    case Stage::Unwrapped:
+        img = &unwrapped_[std::size_t(v)];
+        if (img->empty() && result_) img = &result_->views[std::size_t(v)];
+        break;
+    case Stage::Mask:
+        img = !mask_.empty() ? &mask_ : result_ ? &result_->mask : &none;
+        if (maskMode_->currentIndex() == 2) mode = ProbeImageView::Mode::Paint;
+        break;
+    case Stage::Probe:
+        if (result_) img = &result_->probe;
+        break;
+    }
+    // Compared, not copied: a copy of a large photo per refresh would stall the window.
+    if (view_->image().width != img->width || view_->image().height != img->height || view_->image().pixels != img->pixels)
+        view_->setImage(*img);
+    view_->setCircle(circle);
+    view_->setMode(mode);
+    view_->setBrushRadius(brushRadius_->value());
+}
+
+Image ProbeEditor::startingMask() const {
+    const ProbeBuildInputs& b = buildInputs();
+    const int w = b.width, h = b.width / 2;
+    if (!mask_.empty() && mask_.width == w) return mask_;
+    if (!b.maskPath.empty()) {
+        try {
+            Image m = readImage(b.maskPath);
+            if (m.width == w && m.height == h) {
+                Image c(w, h, 1);
+                for (int y = 0; y < h; ++y)
+                    for (int x = 0; x < w; ++x)
+                        c.at(x, y) = m.channels >= 3 ? 0.2125f * m.at(x, y, 0) + 0.7154f * m.at(x, y, 1) + 0.0721f * m.at(x, y, 2) : m.at(x, y, 0);
+                return c;
+            }
+        } catch (const std::exception&) {
+        }
+    }
+    if (result_ && result_->mask.width == w && result_->mask.channels == 1) return result_->mask;
+    glm::dmat3 r(1.0);
+    if (result_ && resultInputs_) r = result_->rotation.r;
+    else if (pairRotation_) r = pairRotation_->r;
+    else return {};
+    const glm::dvec3 forward(-1, 0, 0);
+    return proposeBlendMask(w, h, forward, r * forward);
+}
+
+QString ProbeEditor::maskFilePath() const {
+    const QString project = doc_->filePath();
+    if (!project.isEmpty()) {
+        const QFileInfo fi(project);
+        return uniqueMaskName(fi.absoluteDir(), fi.completeBaseName() + "-probe-mask");
+    }
+    const ProbeBuildInputs& b = buildInputs();
+    const std::string anchor = !b.output.empty() ? b.output : b.views[0].exposures.empty() ? std::string() : b.views[0].exposures.front();
+    if (anchor.empty()) return {};
+    return uniqueMaskName(QFileInfo(QString::fromStdString(anchor)).absoluteDir(), "probe-mask");
+}
+
+void ProbeEditor::paintMask(double x, double y, bool finished) {
+    if (mask_.empty()) return;
+    const double radius = brushRadius_->value(), hard = brushHardness_->value();
+    const float target = brushTarget_->currentIndex() == 0 ? 1.0f : 0.0f;
+    const int x0 = std::max(0, int(std::floor(x - radius))), x1 = std::min(mask_.width - 1, int(std::ceil(x + radius)));
+    const int y0 = std::max(0, int(std::floor(y - radius))), y1 = std::min(mask_.height - 1, int(std::ceil(y + radius)));
+    for (int py = y0; py <= y1; ++py)
+        for (int px = x0; px <= x1; ++px) {
+            // The lat-long wraps in x; the brush does not (a dab near the seam paints one side).
+            const double d = std::hypot(px + 0.5 - x, py + 0.5 - y) / radius;
+            if (d >= 1.0) continue;
+            double wgt = 1.0;
+            if (d > hard) {
+                const double t = (d - hard) / std::max(1e-6, 1.0 - hard);
+                wgt = 1.0 - t * t * (3 - 2 * t);
+            }
+            float& c = mask_.at(px, py);
+            c = float(c + (target - c) * wgt);
+        }
+    painting_ = true;
+    if (Stage(stage_->currentIndex()) == Stage::Mask) view_->setImage(mask_);
+    if (!finished) return;
+    painting_ = false;
+    const QString path = maskFilePath();
+    if (path.isEmpty()) return setError(tr("Save the project first: the painted mask is saved next to it"));
+    try {
+        writeImage(path.toStdString(), mask_, {PixelFormat::UInt16});
+    } catch (const std::exception& e) {
+        return setError(studioErrorText(QString::fromStdString(e.what())));
+    }
+    if (result_ && resultInputs_ && !result_->views[1].empty()) {
+        try {
+            result_->probe = blendProbes(result_->views[0], result_->views[1], mask_);
+            result_->mask = mask_;
+        } catch (const std::exception&) {
+        }
+    }
+    const std::string p = path.toStdString();
+    maskFrom_ = p;
+    editBuild(tr("Paint blend mask"), [p](ProbeBuildInputs& b) { b.maskPath = p; });
+    setNote(tr("Mask saved to %1").arg(QDir::toNativeSeparators(path)));
+}
+
+void ProbeEditor::build() {
+    if (job_) return;
+    const ProbeBuildInputs b = buildInputs();
+    if (b.empty()) return setError(tr("Add the exposures of view 1 first"));
+    setError({});
+    const int id = jobs_->start<ProbeBuildResult>(
+        tr("Build probe"), [b](Progress& progress) { return buildProbe(b, &progress); },
+        [this, alive = alive_, b](ProbeBuildResult r) {
+            if (!*alive) return;
+            jobEnded();
+            result_ = std::move(r);
+            resultInputs_ = b;
+            for (int v = 0; v < 2; ++v)
+                if (!result_->merged[std::size_t(v)].empty() && !merged_[std::size_t(v)]) {
+                    MergeResult m;
+                    m.hdr = result_->merged[std::size_t(v)];
+                    m.clipMask = result_->clipMasks[std::size_t(v)];
+                    merged_[std::size_t(v)] = std::move(m);
+                    mergedFrom_[std::size_t(v)] = MergeKey{b.views[std::size_t(v)].exposures, b.views[std::size_t(v)].times, b.response,
+                                                           b.alignExposures};
+                }
+            if (maskMode_->currentIndex() != 2) mask_ = {};
+            QStringList lines;
+            for (const auto& n : result_->notes) lines << QString::fromStdString(n);
+            for (const auto& w : result_->warnings) lines << tr("warning: %1").arg(QString::fromStdString(w));
+            info_->setText(lines.join('\n'));
+            showStage(Stage::Probe);
+            updatePairs();
+        },
+        [this, alive = alive_](QString message) {
+            if (!*alive) return;
+            jobEnded();
+            setError(tr("Build failed: %1").arg(studioErrorText(message)));
+        },
+        [this, alive = alive_]() {
+            if (!*alive) return;
+            jobEnded();
+            setNote(tr("Build cancelled"));
+        });
+    startJob(id, tr("Build probe"));
+}
+
+void ProbeEditor::useAsProbe() {
+    if (job_) return;
+    ProbeBuildInputs b = buildInputs();
+    if (b.empty()) return setError(tr("Add the exposures of view 1 first"));
+    std::string output = b.output;
+    if (output.empty()) {
+        const QString f = askOutputPath();
+        if (f.isEmpty()) return;
+        QString path = QFileInfo(f).absoluteFilePath();
+        if (!path.endsWith(".exr", Qt::CaseInsensitive)) path += ".exr";
+        output = path.toStdString();
+    }
+    b.output = output;
+    setError({});
+    // The probe as built from the project's inputs (a painted mask is on disk already).
+    std::optional<ProbeBuildResult> reuse;
+    if (result_ && resultInputs_) {
+        ProbeBuildInputs a = *resultInputs_, c = b;
+        a.output.clear();
+        c.output.clear();
+        if (a == c && !painting_) reuse = result_;
+    }
+    const int id = jobs_->start<ProbeBuildResult>(
+        tr("Build probe"),
+        [b, reuse, output](Progress& progress) {
+            ProbeBuildResult r = reuse ? *reuse : buildProbe(b, &progress);
+            writeImage(output, r.probe, {PixelFormat::Float, {"R", "G", "B"}});
+            return r;
+        },
+        [this, alive = alive_, b, output](ProbeBuildResult r) {
+            if (!*alive) return;
+            jobEnded();
+            result_ = std::move(r);
+            resultInputs_ = b;
+            doc_->edit(tr("Use as probe"), [output](Project& p) {
+                p.probe.build.output = output;
+                p.probe.probePath = output;
+                p.probe.demoSky = false;
+                p.probe.lightSetPath.clear();
+                p.render.lighting = LightingMode::LightSet;
+            });
+            setNote(tr("Probe written to %1 and used for lighting").arg(QDir::toNativeSeparators(QString::fromStdString(output))));
+            showStage(Stage::Probe);
+        },
+        [this, alive = alive_](QString message) {
+            if (!*alive) return;
+            jobEnded();
+            setError(tr("Use as probe failed: %1").arg(studioErrorText(message)));
+        },
+        [this, alive = alive_]() {
+            if (!*alive) return;
+            jobEnded();
+            setNote(tr("Cancelled"));
+        });
+    startJob(id, tr("Build probe"));
+}
+
+void ProbeEditor::loadCachedOutput() {
+    cachedChecked_ = true;
+    if (result_) return;
+    const ProbeBuildInputs& b = buildInputs();
+    if (b.output.empty()) return;
+    const std::int64_t out = mtimeOf(b.output);
+    if (out < 0) return;
+    std::vector<std::string> inputs;
+    for (const auto& v : b.views) inputs.insert(inputs.end(), v.exposures.begin(), v.exposures.end());
+    if (!b.maskPath.empty()) inputs.push_back(b.maskPath);
+    if (b.response != "auto" && b.response != "linear" && b.response != "recover") inputs.push_back(b.response);
+    for (const std::string& i : inputs)
+        if (mtimeOf(i) > out) {
+            setNote(tr("The saved probe is older than its inputs: Build to recompute it"));
+            return;
+        }
+    try {
+        ProbeBuildResult r;
+        r.probe = readImage(b.output);
+        result_ = std::move(r);  // no resultInputs_: shown, not reused
+        setNote(tr("Showing the saved probe %1 (newer than its inputs); Build recomputes it")
+                    .arg(QDir::toNativeSeparators(QString::fromStdString(b.output))));
+        showStage(Stage::Probe);
+    } catch (const std::exception& e) {
+        setError(studioErrorText(QString::fromStdString(e.what())));
+    }
+}
+
+void ProbeEditor::showEvent(QShowEvent* e) {
+    QWidget::showEvent(e);
+    if (!cachedChecked_) loadCachedOutput();
+}
+
+void ProbeEditor::dragEnterEvent(QDragEnterEvent* e) {
+    if (!FileDropEdit::checkDrop(e->mimeData(), 64).files.isEmpty()) e->acceptProposedAction();
+}
+
+void ProbeEditor::dropEvent(QDropEvent* e) {
+    const FileDropEdit::DropCheck check = FileDropEdit::checkDrop(e->mimeData(), 64);
+    if (!check.refusal.isEmpty()) return setError(check.refusal);
+    addFiles(currentView(), check.files);
+    e->acceptProposedAction();
+}
+
+}  // namespace relievo::ui
