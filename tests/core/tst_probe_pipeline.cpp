@@ -2,6 +2,7 @@
 // photographed in a virtual mirrored ball from two positions 90° apart, each as a bracketed
 // 8-bit series through a known camera response with noise; then merge → unwrap → align → blend
 // must give the environment back, and its median-cut lights must be the original's.
+#include "SyntheticEnvironment.hpp"
 #include "core/image/Image.hpp"
 #include "core/lighting/MedianCut.hpp"
 #include "core/lighting/Probe.hpp"
@@ -30,44 +31,7 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-// A texture-rich HDR environment: a sky-to-ground gradient with a few hundred soft coloured blobs
-// of many sizes and brightnesses (deterministic), and a bright lamp (no clipping at the
-// shortest exposure).
-Image environment(int w, int h) {
-    Image e(w, h, 3);
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> uni(0.0, 1.0);
-    struct Disc {
-        glm::dvec3 dir, colour;
-        double radius, cosCutoff;
-    };
-    std::vector<Disc> discs;
-    for (int i = 0; i < 400; ++i) {
-        const double z = 2 * uni(rng) - 1, phi = 2 * pi * uni(rng), r = std::sqrt(1 - z * z);
-        const double radius = (3.0 + 8.0 * uni(rng) * uni(rng)) * pi / 180;  // at least 4 pixels of the map
-        const double level = std::pow(2.0, -2.0 + 5.0 * uni(rng));
-        discs.push_back({{r * std::cos(phi), r * std::sin(phi), z},
-                         {level * (0.3 + 0.7 * uni(rng)), level * (0.3 + 0.7 * uni(rng)), level * (0.3 + 0.7 * uni(rng))},
-                         radius, std::cos(2.5 * radius)});
-    }
-    discs.push_back({glm::normalize(glm::dvec3(0.3, -0.6, 0.74)), {24.0, 22.0, 18.0}, 3.0 * pi / 180, std::cos(7.5 * pi / 180)});
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const glm::dvec3 d = probeDirection(x + 0.5, y + 0.5, w, h);
-            const double sky = std::clamp((d.z + 0.1) / 0.2, 0.0, 1.0);  // a soft horizon
-            glm::dvec3 c = glm::mix(glm::dvec3(0.25, 0.2, 0.15), glm::dvec3(0.35, 0.45, 0.7) * (0.5 + 0.5 * d.z), sky * sky * (3 - 2 * sky));
-            // Soft blobs (Gaussian in angle): band-limited, so that resampling twice (lat-long →
-            // ball → lat-long) measures the pipeline, not the aliasing of hard edges.
-            for (const Disc& disc : discs) {
-                const double cosA = glm::dot(d, disc.dir);
-                if (cosA < disc.cosCutoff) continue;  // exp(−25) beyond: nothing
-                const double a = std::acos(std::clamp(cosA, -1.0, 1.0)) / disc.radius;
-                c += disc.colour * std::exp(-4.0 * a * a);
-            }
-            for (int k = 0; k < 3; ++k) e.at(x, y, k) = float(c[k]);
-        }
-    return e;
-}
+Image environment(int w, int h) { return testing::blobEnvironment(w, h, 400, 5.0); }
 
 // The known camera: an S-shaped response after γ 2.2, 8-bit, with noise of half a code.
 double response(double exposure) {

@@ -2,6 +2,7 @@
 // own, shown in the Model panel and framed by the view; a mesh project reopened draws what
 // `relievo-cli render --project` draws; a bad geometry image is an error, not a crash. Under a
 // real X server (xvfb-run, xcb, llvmpipe GL 4.5 core).
+#include "StudioTestMain.hpp"
 #include "core/image/Image.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/project/Project.hpp"
@@ -319,18 +320,6 @@ private slots:
     }
 };
 
-int main(int argc, char** argv) {
-    QSurfaceFormat fmt;
-    fmt.setVersion(4, 5);
-    fmt.setProfile(QSurfaceFormat::CoreProfile);
-    fmt.setDepthBufferSize(24);
-    QSurfaceFormat::setDefaultFormat(fmt);
-    QCoreApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
-    QApplication app(argc, argv);
-    app.setOrganizationName("RelievoTests");
-    app.setApplicationName("relievo-models");
-    Models t;
-    return QTest::qExec(&t, argc, argv);
-}
+int main(int argc, char** argv) { return relievo::testing::studioTestMain<Models>(argc, argv, "relievo-models"); }
 
 #include "tst_models.moc"

@@ -3,6 +3,7 @@
 // on and off) and every display mode, a saved project rendered by `relievo-cli render --project`
 // equals the studio's view of the same project, pixel for pixel within llvmpipe's rounding.
 // Both go through core/scene's builders; this suite keeps them from drifting apart.
+#include "StudioTestMain.hpp"
 #include "core/image/ColorMap.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/lighting/LightSet.hpp"
@@ -179,18 +180,6 @@ private slots:
     }
 };
 
-int main(int argc, char** argv) {
-    QSurfaceFormat fmt;
-    fmt.setVersion(4, 5);
-    fmt.setProfile(QSurfaceFormat::CoreProfile);
-    fmt.setDepthBufferSize(24);
-    QSurfaceFormat::setDefaultFormat(fmt);
-    QCoreApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
-    QApplication app(argc, argv);
-    app.setOrganizationName("RelievoTests");
-    app.setApplicationName("relievo-parity");
-    Parity t;
-    return QTest::qExec(&t, argc, argv);
-}
+int main(int argc, char** argv) { return relievo::testing::studioTestMain<Parity>(argc, argv, "relievo-parity"); }
 
 #include "tst_parity.moc"

@@ -4,6 +4,8 @@
 // known times. The editor's "Use as probe" must equal `relievo-cli probe build --project` and
 // buildProbe in-process; undo restores the previous probe; two clicked point pairs give the true
 // rotation; the brush changes C under itself only; a bad exposure is an error naming it.
+#include "StudioTestMain.hpp"
+#include "SyntheticEnvironment.hpp"
 #include "core/image/Image.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/lighting/Probe.hpp"
@@ -46,40 +48,7 @@ constexpr double pi = 3.14159265358979323846;
 constexpr int W = 512, H = 256, ballSize = 200, margin = 20;
 const double times[3] = {0.02, 0.1, 0.5};
 
-// Sky-to-ground gradient with soft coloured blobs (texture for SIFT) and a bright lamp.
-Image environment() {
-    Image e(W, H, 3);
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> uni(0.0, 1.0);
-    struct Disc {
-        glm::dvec3 dir, colour;
-        double radius, cosCutoff;
-    };
-    std::vector<Disc> discs;
-    for (int i = 0; i < 300; ++i) {
-        const double z = 2 * uni(rng) - 1, phi = 2 * pi * uni(rng), r = std::sqrt(1 - z * z);
-        const double radius = (3.0 + 8.0 * uni(rng) * uni(rng)) * pi / 180;
-        const double level = std::pow(2.0, -2.0 + 4.0 * uni(rng));
-        discs.push_back({{r * std::cos(phi), r * std::sin(phi), z},
-                         {level * (0.3 + 0.7 * uni(rng)), level * (0.3 + 0.7 * uni(rng)), level * (0.3 + 0.7 * uni(rng))},
-                         radius, std::cos(2.5 * radius)});
-    }
-    discs.push_back({glm::normalize(glm::dvec3(0.3, -0.6, 0.74)), {24.0, 22.0, 18.0}, 3.0 * pi / 180, std::cos(7.5 * pi / 180)});
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            const glm::dvec3 d = probeDirection(x + 0.5, y + 0.5, W, H);
-            const double sky = std::clamp((d.z + 0.1) / 0.2, 0.0, 1.0);
-            glm::dvec3 c = glm::mix(glm::dvec3(0.25, 0.2, 0.15), glm::dvec3(0.35, 0.45, 0.7) * (0.5 + 0.5 * d.z), sky * sky * (3 - 2 * sky));
-            for (const Disc& disc : discs) {
-                const double cosA = glm::dot(d, disc.dir);
-                if (cosA < disc.cosCutoff) continue;
-                const double a = std::acos(std::clamp(cosA, -1.0, 1.0)) / disc.radius;
-                c += disc.colour * std::exp(-4.0 * a * a);
-            }
-            for (int k = 0; k < 3; ++k) e.at(x, y, k) = float(c[k]);
-        }
-    return e;
-}
+Image environment() { return testing::blobEnvironment(W, H, 300, 4.0); }
 
 glm::dmat3 viewTwoRotation() { return glm::dmat3(glm::rotate(glm::dmat4(1.0), pi / 2, glm::dvec3(0, 0, 1))); }
 
@@ -426,18 +395,6 @@ private slots:
     }
 };
 
-int main(int argc, char** argv) {
-    QSurfaceFormat fmt;
-    fmt.setVersion(4, 5);
-    fmt.setProfile(QSurfaceFormat::CoreProfile);
-    fmt.setDepthBufferSize(24);
-    QSurfaceFormat::setDefaultFormat(fmt);
-    QCoreApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
-    QApplication app(argc, argv);
-    app.setOrganizationName("RelievoTests");
-    app.setApplicationName("relievo-probe-editor");
-    ProbeEditorTest t;
-    return QTest::qExec(&t, argc, argv);
-}
+int main(int argc, char** argv) { return relievo::testing::studioTestMain<ProbeEditorTest>(argc, argv, "relievo-probe-editor"); }
 
 #include "tst_probe_editor.moc"

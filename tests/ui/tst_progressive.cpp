@@ -7,6 +7,7 @@
 //
 // Shader compilation is once per program and session (GLSL link plus llvmpipe's JIT of each
 // state variant); the first picture is drawn before the watchdog starts.
+#include "StudioTestMain.hpp"
 #include "core/image/ColorMap.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/project/Parameters.hpp"
@@ -303,18 +304,6 @@ private slots:
     }
 };
 
-int main(int argc, char** argv) {
-    QSurfaceFormat fmt;
-    fmt.setVersion(4, 5);
-    fmt.setProfile(QSurfaceFormat::CoreProfile);
-    fmt.setDepthBufferSize(24);
-    QSurfaceFormat::setDefaultFormat(fmt);
-    QCoreApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
-    QApplication app(argc, argv);
-    app.setOrganizationName("RelievoTests");
-    app.setApplicationName("relievo-progressive");
-    Progressive t;
-    return QTest::qExec(&t, argc, argv);
-}
+int main(int argc, char** argv) { return relievo::testing::studioTestMain<Progressive>(argc, argv, "relievo-progressive"); }
 
 #include "tst_progressive.moc"
