@@ -1,4 +1,5 @@
-// relievo-cli bench: frame times and hit accuracy per method on the demo wall, the cone methods'
+// relievo-cli bench: frame times and hit accuracy per method on the demo wall (or a depth map,
+// or a project's maps: --depth, --project), the cone methods'
 // comparison (--compare) and the light-count table (--lights). The scene comes from the same
 // builders as `render` and the studio (core/scene).
 #include "cli/Commands.hpp"
@@ -9,6 +10,7 @@
 #include "core/Limits.hpp"
 #include "core/image/AtomicFile.hpp"
 #include "core/image/ImageIO.hpp"
+#include "core/io/InputFile.hpp"
 #include "core/project/Project.hpp"
 #include "core/relief/HeightField.hpp"
 #include "core/relief/HitAccuracy.hpp"
@@ -21,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +49,11 @@ struct BenchQuality {
 
 struct BenchArgs {
     std::string size = "800x800", json, lights;
+    // The maps measured: the demo wall by default, a depth map (with its colour and depth
+    // options) or a project's model; its macrostructure is not used (the bench measures the
+    // relief on the plane, where the exact first hit is known).
+    std::string depth, color, project;
+    DepthFlags depthFlags;
     int frames = 20;
     bool compare = false;
     BenchQuality quality;
@@ -59,8 +67,8 @@ double median(std::vector<double> v) {
 // Writes `doc` to `path` atomically.
 void writeJsonFile(const std::string& path, const nlohmann::json& doc) { writeFileAtomically(path, doc.dump(2) + "\n"); }
 
-// The benchmarks' scene: the demo wall (a default project) with both kinds of cone map, in a
-// headless context.
+// The benchmarks' scene: the project's maps (the demo wall for a default project) with both
+// kinds of cone map, in a headless context.
 struct BenchScene {
     Project project;
     scene::Model model;
@@ -70,11 +78,23 @@ struct BenchScene {
     std::unique_ptr<render::OffscreenTarget> target;
     int width = 0, height = 0;
 
-    BenchScene(const std::string& size, const std::string& jsonPath) {
+    std::string name;  // what the tables say they measured
+
+    BenchScene(const std::string& size, const std::string& jsonPath, const Project& measured) {
+        project = measured;
+        project.model.demoModel = false;  // the plane: the bench needs the exact hit of §1.4
+        project.model.geometryPath.clear();
+        project.model.meshPath.clear();
         parseSize("--size", size, limits::maxImageSide, width, height);
         if (!jsonPath.empty()) checkOutputPath(jsonPath);
         model = scene::buildModel(scene::modelKey(project));
         field = HeightField(model.depth, false);
+        name = project.model.demo ? "demo wall"
+                                  : std::filesystem::path(project.model.reliefPath.empty() ? project.model.depthPath
+                                                                                           : project.model.reliefPath)
+                                        .filename()
+                                        .string();
+        name += " " + std::to_string(model.depth.width) + "x" + std::to_string(model.depth.height);
         ConeCache cache;
         const scene::ModelKey key = scene::modelKey(project);
         const Image relaxed = scene::buildConeMap(model, {key, ConeKind::Relaxed, false}, &cache).cone;
@@ -94,15 +114,15 @@ struct BenchScene {
     BenchScene& operator=(const BenchScene&) = delete;
 };
 
-int runBench(const std::string& size, int frames, const std::string& jsonPath, const BenchQuality& q) {
-    BenchScene scene(size, jsonPath);
+int runBench(const std::string& size, int frames, const std::string& jsonPath, const BenchQuality& q, const Project& measured) {
+    BenchScene scene(size, jsonPath, measured);
     const int width = scene.width, height = scene.height;
     HeightField& field = scene.field;
     render::Renderer& renderer = scene.renderer;
     render::OffscreenTarget& target = *scene.target;
     nlohmann::json results = nlohmann::json::array();
-    std::printf("Relievo bench: %dx%d, %d frames per method, one distant light, demo wall %dx%d\n", width, height,
-                frames, scene.model.depth.width, scene.model.depth.height);
+    std::printf("Relievo bench: %dx%d, %d frames per method, one distant light, %s\n", width, height, frames,
+                scene.name.c_str());
     std::printf("GL: %s | %s\n", renderer.glRendererName().c_str(), renderer.glVersion().c_str());
     std::printf("linear steps: %s, filtering %s\n",
                 q.adaptiveSteps ? ("adaptive up to " + std::to_string(q.grazingSteps) + " at grazing").c_str() : "fixed",
@@ -141,6 +161,7 @@ int runBench(const std::string& size, int frames, const std::string& jsonPath, c
                               {"gl_renderer", renderer.glRendererName()},
                               {"gl_version", renderer.glVersion()},
                               {"methods", results}};
+        doc["maps"] = scene.name;
         writeJsonFile(jsonPath, doc);
         std::printf("wrote %s\n", jsonPath.c_str());
     }
@@ -150,8 +171,9 @@ int runBench(const std::string& size, int frames, const std::string& jsonPath, c
 // The cone methods' comparison: relief, interval and the cone methods at EL 15, 45 and 90, at the default
 // steps and at equal numbers of depth fetches (each method's main step count tuned so its mean
 // fetches per pixel match relief mapping's at the defaults).
-int runCompare(const std::string& size, int frames, const std::string& jsonPath, const BenchQuality& q) {
-    BenchScene scene(size, jsonPath);
+int runCompare(const std::string& size, int frames, const std::string& jsonPath, const BenchQuality& q,
+               const Project& measured) {
+    BenchScene scene(size, jsonPath, measured);
     const int width = scene.width, height = scene.height;
     render::Renderer& renderer = scene.renderer;
     render::OffscreenTarget& target = *scene.target;
@@ -179,7 +201,8 @@ int runCompare(const std::string& size, int frames, const std::string& jsonPath,
     };
     const Method methods[] = {Method::Relief, Method::Interval, Method::Cone, Method::ConeSecant, Method::ConeConservative};
     nlohmann::json rows = nlohmann::json::array();
-    std::printf("Relievo comparison: %dx%d, %d frames, demo wall, shadows off (fetches of the view ray only)\n", width, height, frames);
+    std::printf("Relievo comparison: %dx%d, %d frames, %s, shadows off (fetches of the view ray only)\n", width, height, frames,
+                scene.name.c_str());
     std::printf("%-5s %-18s %-8s %16s %9s %8s %9s | %-10s %9s %8s %9s\n", "EL", "method", "", "steps", "ms", "<=1 tx", "fetches",
                 "eq. steps", "ms", "<=1 tx", "fetches");
     for (double el : {15.0, 45.0, 90.0}) {
@@ -228,7 +251,7 @@ int runCompare(const std::string& size, int frames, const std::string& jsonPath,
         }
     }
     if (!jsonPath.empty()) {
-        writeJsonFile(jsonPath, {{"size", {width, height}}, {"frames", frames}, {"gl_renderer", renderer.glRendererName()}, {"rows", rows}});
+        writeJsonFile(jsonPath, {{"size", {width, height}}, {"frames", frames}, {"gl_renderer", renderer.glRendererName()}, {"maps", scene.name}, {"rows", rows}});
     }
     return 0;
 }
@@ -236,19 +259,20 @@ int runCompare(const std::string& size, int frames, const std::string& jsonPath,
 // The seed's Table 1: frame time per number of median-cut lights (demo sky) for relief,
 // interval and relaxed cone stepping, each light with its relief self-shadow.
 int runLightsBench(const std::string& size, int frames, const std::string& jsonPath, const std::string& counts,
-                   const BenchQuality& q) {
+                   const BenchQuality& q, const Project& measured) {
     std::vector<int> lightCounts;
     for (double c : parseNumberList("--lights", counts, 1, 16, "a list of light counts"))
         if (c < 1 || c > limits::maxMedianCutLights || c != std::floor(c))
             throw Error("--lights: counts must be whole numbers from 1 to " + std::to_string(limits::maxMedianCutLights));
         else lightCounts.push_back(int(c));
-    BenchScene scene(size, jsonPath);
+    BenchScene scene(size, jsonPath, measured);
     Project lit = scene.project;  // the demo sky at its default sun, floor placement
     lit.probe.demoSky = true;
     lit.render.lighting = LightingMode::LightSet;
     q.apply(lit.render);
     const Method methods[] = {Method::Relief, Method::Interval, Method::Cone};
-    std::printf("Relievo lights bench: %dx%d, demo wall, procedural sky, floor placement, shadows on\n", scene.width, scene.height);
+    std::printf("Relievo lights bench: %dx%d, %s, procedural sky, floor placement, shadows on\n", scene.width, scene.height,
+                scene.name.c_str());
     std::printf("%8s %14s %14s %14s   (ms per frame, median)\n", "lights", "relief", "interval", "cone");
     nlohmann::json rows = nlohmann::json::array();
     for (int n : lightCounts) {
@@ -273,22 +297,46 @@ int runLightsBench(const std::string& size, int frames, const std::string& jsonP
         std::printf("\n");
         rows.push_back(row);
     }
-    if (!jsonPath.empty()) writeJsonFile(jsonPath, {{"size", {scene.width, scene.height}}, {"rows", rows}});
+    if (!jsonPath.empty()) writeJsonFile(jsonPath, {{"size", {scene.width, scene.height}}, {"maps", scene.name}, {"rows", rows}});
     return 0;
 }
 
 int runBenchCommand(const BenchArgs& a) {
     if (a.quality.filtering != "on" && a.quality.filtering != "off")
         throw Error("--filtering: expected on or off, got '" + a.quality.filtering + "'");
-    if (!a.lights.empty()) return runLightsBench(a.size, a.frames, a.json, a.lights, a.quality);
-    return a.compare ? runCompare(a.size, a.frames, a.json, a.quality) : runBench(a.size, a.frames, a.json, a.quality);
+    Project measured;  // the demo wall
+    if (!a.project.empty()) {
+        measured = loadProjectFile(a.project);
+        for (const MissingInput& m : missingInputs(measured))
+            throw Error(quotedPath(a.project) + ": its " + m.role + " image " + quotedPath(m.path) + " was not found");
+        measured.render = RenderSettings{};  // the bench's own settings; the project gives the maps
+    } else if (!a.depth.empty()) {
+        measured.model.demo = false;
+        measured.model.depthPath = a.depth;
+        measured.model.colorPath = a.color;
+        measured.model.invert = a.depthFlags.invert;
+        measured.model.normalise = a.depthFlags.normalise;
+        measured.model.channel = a.depthFlags.channel;
+        if (a.depthFlags.maxSize < limits::maxImageSide)  // checked on the headers, before pixels are read
+            for (const std::string* path : {&a.depth, &a.color})
+                if (!path->empty()) probeImage(*path, ImageLimits{a.depthFlags.maxSize});
+    } else if (!a.color.empty()) {
+        throw Error("--color: give the depth map too (--depth)");
+    }
+    if (!a.lights.empty()) return runLightsBench(a.size, a.frames, a.json, a.lights, a.quality, measured);
+    return a.compare ? runCompare(a.size, a.frames, a.json, a.quality, measured)
+                     : runBench(a.size, a.frames, a.json, a.quality, measured);
 }
 
 }  // namespace
 
 void addBenchCommand(CLI::App& app, Commands& commands) {
     auto a = std::make_shared<BenchArgs>();
-    auto* bench = app.add_subcommand("bench", "Median frame time and hit accuracy per method (demo wall)");
+    auto* bench = app.add_subcommand("bench", "Median frame time and hit accuracy per method (the demo wall, a depth map or a project's maps)");
+    auto* project = bench->add_option("--project", a->project, "Measure this project's maps (its model; the bench's own settings)");
+    bench->add_option("--depth", a->depth, "Measure this depth map instead of the demo wall")->excludes(project);
+    bench->add_option("--color", a->color, "With --depth: its colour map")->excludes(project);
+    a->depthFlags.add(bench);
     bench->add_option("--size", a->size, "Viewport WxH")->capture_default_str();
     bench->add_option("--frames", a->frames, "Timed frames per method")->check(CLI::Range(1, 100000))->capture_default_str();
     bench->add_option("--json", a->json, "Also write the results as JSON");
@@ -300,7 +348,7 @@ void addBenchCommand(CLI::App& app, Commands& commands) {
         ->check(rangeOf(Param::StepsLinearGrazing))
         ->capture_default_str();
     bench->add_option("--filtering", a->quality.filtering, "Filtered lookups: on or off")->capture_default_str();
-    commands.push_back({bench, [a] { return runBenchCommand(*a); }, {}});
+    commands.push_back({bench, [a] { return runBenchCommand(*a); }, [a] { return std::vector<std::string>{a->depth, a->color, a->project}; }});
 }
 
 }  // namespace relievo::cli

@@ -19,3 +19,8 @@ relievo_add_test(tst_cli_probe SOURCES tst_cli_probe.cpp LIBS relievo_core)
 set_target_properties(tst_cli_probe PROPERTIES AUTOMOC ON)
 target_compile_definitions(tst_cli_probe PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
 add_dependencies(tst_cli_probe relievo-cli)
+# relievo-cli bench on the user's own maps: --depth, --project (issue 13, point 6).
+relievo_add_test(tst_cli_bench SOURCES tst_cli_bench.cpp LIBS relievo_core)
+set_target_properties(tst_cli_bench PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_cli_bench PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
+add_dependencies(tst_cli_bench relievo-cli)
