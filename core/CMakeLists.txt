@@ -28,3 +28,4 @@ target_sources(relievo_core PRIVATE probe/Align.cpp)
 # Panoramic formats and transforms, any to any; the ball's circle fit (issue 12).
 target_sources(relievo_core PRIVATE probe/Panorama.cpp)
 target_sources(relievo_core PRIVATE probe/ProbeBuild.cpp)
+target_sources(relievo_core PRIVATE relief/RoughMaps.cpp)

@@ -10,6 +10,7 @@
 #include "core/io/InputFile.hpp"
 #include "core/io/OutputSet.hpp"
 #include "core/relief/DemoScene.hpp"
+#include "core/relief/RoughMaps.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -46,6 +47,19 @@ int runDemo(const std::string& folder) {
     outputs.addAndWrite(colorPath, [&](const std::string& tmp) { writeImage(tmp, srgb, {PixelFormat::UInt8, {}}); });
     outputs.commit();
     std::cout << "wrote " << depthPath << " and " << colorPath << "\n";
+    return 0;
+}
+
+// A rough depth map of our own making (core/relief/RoughMaps): rough_<name>_depth.png, 16-bit.
+int runRough(const std::string& folder, const std::string& name, int size) {
+    const RoughMap map = roughMapFromName(name);
+    createFolder(folder);
+    const Image depth = makeRoughMap(map, size);
+    const std::string path = (fs::path(folder) / ("rough_" + name + "_depth.png")).string();
+    OutputSet outputs;
+    outputs.addAndWrite(path, [&](const std::string& tmp) { writeImage(tmp, depth, {PixelFormat::UInt16, {}}); });
+    outputs.commit();
+    std::cout << "wrote " << path << " (" << size << "x" << size << ")\n";
     return 0;
 }
 
@@ -137,9 +151,17 @@ void addDemoCommand(CLI::App& app, Commands& commands) {
     auto* model = sub->add_option("--model", *modelFolder,
                                   "Folder for the demo model (created if missing): model_geometry.exr, model_depth.png, "
                                   "model_color.png, model.obj and model.mtl");
+    auto rough = std::make_shared<std::string>();
+    auto roughSize = std::make_shared<int>(512);
+    auto* roughOption = sub->add_option("--rough", *rough, "With -o: a rough depth map of our making instead, rock or cracks")->needs(out);
+    sub->add_option("--size", *roughSize, "With --rough: its side in pixels (a multiple of 16)")->needs(roughOption)->capture_default_str();
     out->excludes(model);
-    sub->require_option(1);
-    commands.push_back({sub, [folder, modelFolder, model] { return model->count() ? runDemoModel(*modelFolder) : runDemo(*folder); }, {}});
+    sub->require_option(1, 3);
+    commands.push_back({sub, [folder, modelFolder, model, rough, roughSize] {
+                            if (model->count()) return runDemoModel(*modelFolder);
+                            return rough->empty() ? runDemo(*folder) : runRough(*folder, *rough, *roughSize);
+                        },
+                        {}});
 }
 
 }  // namespace relievo::cli

@@ -68,6 +68,21 @@ private slots:
         QVERIFY2(r.out.contains("wavy.exr 64x48"), qPrintable(r.out));
     }
 
+    // The rough maps of our making (demo --rough) are what BENCHMARKS.md measures beside the demo wall.
+    void roughMapsFromDemo() {
+        const QString dir = m_tmp.filePath("rough");
+        checkSuccess(runCli({"demo", "--rough", "cracks", "--size", "64", "-o", dir}, m_tmp.path()));
+        const ImageInfo info = probeImage((dir + "/rough_cracks_depth.png").toStdString());
+        QCOMPARE(info.width, 64);
+        QCOMPARE(info.bitsPerChannel, 16);
+        const CliRun r = runCli({"bench", "--depth", "rough_cracks_depth.png", "--size", "64x64", "--frames", "1"}, dir);
+        checkSuccess(r);
+        QVERIFY2(r.out.contains("rough_cracks_depth.png 64x64"), qPrintable(r.out));
+        const QString bad = m_tmp.filePath("rough-bad");
+        checkRefusal(runCli({"demo", "--rough", "gravel", "-o", bad}, m_tmp.path()), bad, "gravel");
+        checkRefusal(runCli({"demo", "--rough", "rock", "--size", "100", "-o", bad}, m_tmp.path()), bad, "multiple of 16");
+    }
+
     void badInputs() {
         const QString dir = m_tmp.filePath("bad");
         QVERIFY(QDir().mkpath(dir));

@@ -47,3 +47,6 @@ set_target_properties(tst_panorama PROPERTIES AUTOMOC ON)
 # Issue 12's acceptance on a synthetic capture: two ball views, brackets, merge → unwrap → align → blend.
 relievo_add_test(tst_probe_pipeline SOURCES tst_probe_pipeline.cpp LIBS relievo_core)
 set_target_properties(tst_probe_pipeline PROPERTIES AUTOMOC ON)
+# The rough maps of our own making for the benchmarks (issue 13).
+relievo_add_test(tst_roughmaps SOURCES tst_roughmaps.cpp LIBS relievo_core)
+set_target_properties(tst_roughmaps PROPERTIES AUTOMOC ON)
