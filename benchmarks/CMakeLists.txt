@@ -11,3 +11,7 @@ target_link_libraries(relievo-bench-progressive PRIVATE relievo_headless benchma
 # Geometry images (issue 11): the 4096² grid at k = 4 with tangent frames, ≤ 1 s on 2 cores.
 add_executable(relievo-bench-geometry bench_geometry.cpp)
 target_link_libraries(relievo-bench-geometry PRIVATE relievo_core benchmark::benchmark relievo_warnings)
+
+# Method maxmip (issue 13): the minimum-depth pyramid's build time, the exact trace against firstHit.
+add_executable(relievo-bench-maxmip bench_maxmip.cpp)
+target_link_libraries(relievo-bench-maxmip PRIVATE relievo_core benchmark::benchmark relievo_warnings)

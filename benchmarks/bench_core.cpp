@@ -7,7 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <random>
+#include <thread>
 
 using namespace relievo;
 
@@ -42,13 +44,30 @@ static void BM_DemoScene(benchmark::State& state) {
 }
 BENCHMARK(BM_DemoScene)->Unit(benchmark::kMillisecond);
 
-// Median cut of 1024 lights, summed-area tables included (targets: 2048x1024 <= 20 ms,
-// 8192x4096 <= 400 ms).
+// Median cut of 1024 lights, band table and region sums included (targets: 2048x1024 <= 20 ms,
+// 8192x4096 <= 400 ms). Warm: the same probe every iteration, the table's memory kept by the
+// thread. Cold: what opening a probe meets, a probe just copied into fresh memory (the copy not
+// timed) and a new thread, so that nothing of the last iteration's table or caches is reused.
 static void BM_MedianCut1024(benchmark::State& state) {
     const int w = int(state.range(0));
     const Image sky = makeSkyProbe(w, w / 2);
     for (auto _ : state) benchmark::DoNotOptimize(medianCut(sky, 1024));
 }
 BENCHMARK(BM_MedianCut1024)->Arg(2048)->Arg(8192)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+static void BM_MedianCut1024Cold(benchmark::State& state) {
+    const int w = int(state.range(0));
+    const Image sky = makeSkyProbe(w, w / 2);
+    for (auto _ : state) {
+        state.PauseTiming();
+        auto fresh = std::make_unique<Image>(sky);
+        state.ResumeTiming();
+        std::thread([&] { benchmark::DoNotOptimize(medianCut(*fresh, 1024)); }).join();
+        state.PauseTiming();
+        fresh.reset();
+        state.ResumeTiming();
+    }
+}
+BENCHMARK(BM_MedianCut1024Cold)->Arg(2048)->Arg(8192)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -29,3 +29,6 @@ target_sources(relievo_core PRIVATE probe/Align.cpp)
 target_sources(relievo_core PRIVATE probe/Panorama.cpp)
 target_sources(relievo_core PRIVATE probe/ProbeBuild.cpp)
 target_sources(relievo_core PRIVATE relief/RoughMaps.cpp)
+# Horizon maps: per-texel horizon slopes for one-fetch many-light shadows (issue 13).
+target_sources(relievo_core PRIVATE relief/HorizonMap.cpp)
+target_sources(relievo_core PRIVATE relief/MaxMip.cpp)

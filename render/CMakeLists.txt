@@ -4,6 +4,7 @@ relievo_embed_shaders(relievo_render
   ${PROJECT_SOURCE_DIR}/shaders/common.glsl
   ${PROJECT_SOURCE_DIR}/shaders/mesh.vert
   ${PROJECT_SOURCE_DIR}/shaders/relief_search.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/maxmip.glsl
   ${PROJECT_SOURCE_DIR}/shaders/relief.frag
   ${PROJECT_SOURCE_DIR}/shaders/fullscreen.vert
   ${PROJECT_SOURCE_DIR}/shaders/tonemap.frag)

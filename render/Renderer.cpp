@@ -3,6 +3,7 @@
 #include "core/Error.hpp"
 #include "core/geometry/Tangents.hpp"
 #include "core/lighting/LightSet.hpp"
+#include "core/relief/MaxMip.hpp"
 #include "render/Camera.hpp"
 #include "render/GlObjects.hpp"
 #include "render/GpuTimer.hpp"
@@ -81,8 +82,21 @@ struct ProgressiveLight {
     double power;   // r + g + b
 };
 
+// Horizon-map shadows cost a few multiplications per light (the map is read once per pixel).
+constexpr double horizonLightUnits = 0.15;
+
 double lightUnits(const RenderSettings& s) {
+    if (s.shadows && methodSearches(s.method) && s.shadowMethod == ShadowMethod::Horizon && s.lighting == LightingMode::LightSet)
+        return horizonLightUnits;
     return s.shadows && methodSearches(s.method) ? 1.0 : shadowlessLightUnits;
+}
+
+// A light's luminance (Rec. 709 weights) and the set's largest: the power cutoff's measure.
+double lightLuminance(const glm::dvec3& power) { return 0.2126 * power.x + 0.7152 * power.y + 0.0722 * power.z; }
+double maxLightLuminance(const LightSet& set) {
+    double m = 0;
+    for (const auto& l : set.lights) m = std::max(m, lightLuminance(l.power));
+    return m;
 }
 
 }  // namespace
@@ -99,7 +113,16 @@ struct Renderer::Impl {
     GlTexture maskTex;                      // a geometry image's hole mask
     double planeAspect = -1.0;              // the aspect of the plane in `mesh` (< 0: not the plane)
     GlTexture depthTex, normalTex, colorTex;
-    GlTexture coneTex[2];  // relaxed, conservative
+    GlTexture coneTex[2];  // relaxed, conservative: (depth, cone ratio) per texel
+    Image sceneDepth;      // the depth map of the scene, for the cone textures
+    // The minimum-depth pyramid of the depth map (method maxmip): one R32F texture whose GL mip
+    // level L is pyramid level L (level 0 padded to powers of two, so every halving is exact).
+    GlTexture maxmipTex;
+    GlTexture horizonTex;  // the horizon map: S/4 RGBA16F layers (HorizonMap.hpp)
+    int horizonSectors = 0;
+    int uploadedLightCount = 0;     // lights in lightBuffer (after the cutoff and, on the plane, the horizon)
+    double uploadedCutoff = -1.0;
+    bool uploadedLayered = false;
     GlSampler samplerClamp, samplerRepeat, samplerNearest, samplerNearestRepeat, samplerEnvironment;
     bool hasColor = false;
     int sceneW = 0, sceneH = 0;
@@ -162,7 +185,7 @@ struct Renderer::Impl {
     GlBuffer orderedLightBuffer;
     std::vector<double> orderedPower;
     int orderedSkipped = 0;
-    std::optional<std::tuple<std::uint64_t, bool, double>> orderedFor;
+    std::optional<std::tuple<std::uint64_t, bool, double, double>> orderedFor;
     std::uint64_t lightsGeneration = 0;
 
     const GladGLContext& gl() const { return context->gl; }
@@ -204,7 +227,8 @@ struct Renderer::Impl {
         if (it != programs.end()) return it->second.get();
         const std::string header = programHeader(m);
         const std::string vs = header + shaderSource("mesh.vert");
-        const std::string fs = header + progressiveDefines() + shaderSource("relief_search.glsl") + shaderSource("relief.frag");
+        const std::string fs = header + progressiveDefines() + shaderSource("relief_search.glsl") +
+                               shaderSource("maxmip.glsl") + shaderSource("relief.frag");
         return programs.emplace(m, link(vs, fs, std::string(methodName(m)))).first->second.get();
     }
 
@@ -277,6 +301,7 @@ struct Renderer::Impl {
         programs.clear();
         tonemapProgram.reset();
         for (GlTexture* t : {&depthTex, &normalTex, &colorTex, &coneTex[0], &coneTex[1], &envTex, &maskTex}) t->reset();
+        maxmipTex.reset();
         mesh.release();
         modelMesh.reset();
         planeAspect = -1.0;
@@ -306,7 +331,9 @@ struct Renderer::Impl {
     // Environment lights in the world (tangent) frame, re-uploaded when the set or placement changes.
     void uploadLights(const RenderSettings& s) {
         if (s.lighting != LightingMode::LightSet || lights.lights.empty()) return;
-        if (!lightsDirty && uploadedFloor == s.probeOnFloor && uploadedRotation == s.probeRotation) return;
+        if (!lightsDirty && uploadedFloor == s.probeOnFloor && uploadedRotation == s.probeRotation &&
+            uploadedCutoff == s.lightCutoff && uploadedLayered == layered())
+            return;
         const std::size_t n = lights.lights.size();
         GLint64 maxBytes = 0;
         gl().GetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &maxBytes);
@@ -314,20 +341,34 @@ struct Renderer::Impl {
             throw Error("renderer: " + std::to_string(n) + " lights; this GL driver takes at most " +
                         std::to_string(maxBytes / GLint64(8 * sizeof(float))));
         const ProbePlacement placement = s.probeOnFloor ? ProbePlacement::Floor : ProbePlacement::Wall;
-        std::vector<float> data(n * 8, 0.0f);
+        // Only the lights the shader would not skip: on the plane those below its horizon go
+        // (a mesh's tangent planes face every way), and those under the power cutoff.
+        const double floorLuminance = s.lightCutoff * maxLightLuminance(lights);
+        std::vector<float> data;
+        data.reserve(n * 8);
         for (std::size_t i = 0; i < n; ++i) {
             const glm::dvec3 w = probeToWorld(lights.lights[i].direction, placement, s.probeRotation);
             const glm::dvec3& p = lights.lights[i].power;
-            for (int c = 0; c < 3; ++c) {
-                data[i * 8 + c] = float(w[c]);
-                data[i * 8 + 4 + c] = float(p[c]);
-            }
+            if (!layered() && float(w.z) <= 1e-4f) continue;  // common.glsl's HORIZON_EPSILON
+            if (s.lightCutoff > 0 && lightLuminance(p) < floorLuminance) continue;
+            const float light[8] = {float(w.x), float(w.y), float(w.z), 0.0f, float(p.x), float(p.y), float(p.z), 0.0f};
+            data.insert(data.end(), std::begin(light), std::end(light));
         }
+        uploadedLightCount = int(data.size() / 8);
+        if (data.empty()) data.assign(8, 0.0f);  // a buffer is never empty
+        uploadedCutoff = s.lightCutoff;
+        uploadedLayered = layered();
         lightBuffer = createBuffer(*context);
         gl().NamedBufferStorage(lightBuffer.get(), GLsizeiptr(data.size() * sizeof(float)), data.data(), 0);
         lightsDirty = false;
         uploadedFloor = s.probeOnFloor;
         uploadedRotation = s.probeRotation;
+    }
+
+    // Horizon-map shadows: asked for, shadows on, a light set, and the map there (else: march).
+    bool horizonShadowsOn(const RenderSettings& s) const {
+        return s.shadowMethod == ShadowMethod::Horizon && s.shadows && methodSearches(s.method) && horizonTex &&
+               lightingMode(s) == int(LightingMode::LightSet);
     }
 
     // What the shader's u_lighting says: a light set only when one is loaded.
@@ -375,7 +416,7 @@ struct Renderer::Impl {
         b.coneSteps = s.steps.cone;
         b.display = int(s.display);
         b.lighting = lightingMode(s);
-        b.lightCount = b.lighting == int(LightingMode::LightSet) ? int(lights.lights.size()) : 0;
+        b.lightCount = b.lighting == int(LightingMode::LightSet) ? uploadedLightCount : 0;
         b.tiling = s.tiling;
         b.shadows = s.shadows;
         b.hasColor = hasColor;
@@ -383,6 +424,8 @@ struct Renderer::Impl {
         b.grazingLinearSteps = s.adaptiveSteps ? std::max(1, s.grazingLinearSteps) : 0;
         b.filtering = s.filtering;
         b.hasMask = bool(maskTex);
+        b.horizonShadows = horizonShadowsOn(s);
+        b.horizonSectors = horizonSectors;
         return b;
     }
 
@@ -427,10 +470,17 @@ struct Renderer::Impl {
         gl().BindTextureUnit(ColorUnit, hasColor ? colorTex.get() : depthTex.get());
         gl().BindTextureUnit(ConeUnit, cone ? cone : depthTex.get());
         for (GLuint unit : {DepthUnit, NormalUnit, ColorUnit}) gl().BindSampler(unit, sampler);
-        // Cone ratios are read from the nearest texel: each holds over its texel's square (ConeMap.hpp).
+        // Cone texels are read with texelFetch (the sampler does not matter): each cone's apex is its texel's centre.
         gl().BindSampler(ConeUnit, tiling ? samplerNearestRepeat.get() : samplerNearest.get());
         gl().BindTextureUnit(MaskUnit, maskTex ? maskTex.get() : depthTex.get());
         gl().BindSampler(MaskUnit, samplerNearest.get());
+        gl().BindTextureUnit(MaxMipUnit, maxmipTex ? maxmipTex.get() : depthTex.get());
+        gl().BindSampler(MaxMipUnit, samplerNearest.get());  // texelFetch only
+        // The horizon map: bilinear between texel centres (level 0 only), wrapped when tiling.
+        if (horizonTex) {
+            gl().BindTextureUnit(HorizonUnit, horizonTex.get());
+            gl().BindSampler(HorizonUnit, tiling ? samplerRepeat.get() : samplerClamp.get());
+        }
         if (!lightsSsbo) lightsSsbo = lightBuffer.get();
         if (lightsSsbo) gl().BindBufferBase(GL_SHADER_STORAGE_BUFFER, lightsBinding, lightsSsbo);
         const GLenum none[] = {GL_NONE, GL_NONE, GL_NONE, GL_NONE};
@@ -521,16 +571,17 @@ struct Renderer::Impl {
         k.height = h;
         k.content = contentGeneration;
         // Only the cone map the method reads: another kind landing does not restart the picture.
-        k.textures = {depthTex.get(), normalTex.get(), colorTex.get(), coneFor(s.method), 0u};
+        k.textures = {depthTex.get(), normalTex.get(), colorTex.get(), coneFor(s.method), horizonShadowsOn(s) ? horizonTex.get() : 0u};
         return k;
     }
 
     // The light set, strongest first, without the lights relief.frag skips (below the horizon).
     void orderLights(const RenderSettings& s) {
-        const auto want = std::make_tuple(lightsGeneration, s.probeOnFloor, s.probeRotation);
+        const auto want = std::make_tuple(lightsGeneration, s.probeOnFloor, s.probeRotation, s.lightCutoff);
         if (orderedFor == want && orderedLightBuffer) return;
         constexpr float horizonEpsilon = 1e-4f;  // common.glsl's HORIZON_EPSILON, compared as the shader does
         const ProbePlacement placement = s.probeOnFloor ? ProbePlacement::Floor : ProbePlacement::Wall;
+        const double floorLuminance = s.lightCutoff * maxLightLuminance(lights);
         std::vector<ProgressiveLight> list;
         list.reserve(lights.lights.size());
         int skipped = 0;
@@ -542,6 +593,10 @@ struct Renderer::Impl {
                 l.data[4 + c] = float(light.power[c]);
             }
             if (!layered() && l.data[2] <= horizonEpsilon) {  // a mesh's tangent planes face every way
+                ++skipped;
+                continue;
+            }
+            if (s.lightCutoff > 0 && lightLuminance(light.power) < floorLuminance) {  // under the power cutoff
                 ++skipped;
                 continue;
             }
@@ -845,12 +900,24 @@ void Renderer::setScene(const SceneTextures& scene) {
     // (ALGORITHMS.md §3.10). With filtering off the scene samplers read level 0 only.
     auto levels = [](const Image& img) { return 1 + int(std::floor(std::log2(double(std::max(img.width, img.height))))); };
     d->depthTex = d->uploadTexture(scene.depth, GL_R32F, levels(scene.depth));
+    d->sceneDepth = scene.depth;  // paired with cone maps in setConeMap()
+    {
+        // The maxmip pyramid: built on the CPU (milliseconds, MaxMip.hpp), one GL level per level.
+        const MaxMipPyramid pyramid(scene.depth);
+        d->maxmipTex = createTexture(*d->context, GL_TEXTURE_2D);
+        d->gl().TextureStorage2D(d->maxmipTex.get(), pyramid.levels(), GL_R32F, pyramid.levelWidth(0), pyramid.levelHeight(0));
+        d->gl().PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        for (int l = 0; l < pyramid.levels(); ++l)
+            d->gl().TextureSubImage2D(d->maxmipTex.get(), l, 0, 0, pyramid.levelWidth(l), pyramid.levelHeight(l), GL_RED,
+                                      GL_FLOAT, pyramid.level(l).data());
+    }
     d->normalTex = d->uploadTexture(scene.normals, GL_RGBA16F, levels(scene.normals));
     d->hasColor = !scene.color.empty();
     if (d->hasColor) d->colorTex = d->uploadTexture(scene.color, GL_RGBA16F, levels(scene.color));
     else d->colorTex.reset();
     setConeMap({}, ConeKind::Relaxed);
     setConeMap({}, ConeKind::Conservative);
+    setHorizonMap({});  // made from another depth map
     if (!scene.cone.empty()) setConeMap(scene.cone, scene.coneKind);
     d->sceneW = scene.depth.width;
     d->sceneH = scene.depth.height;
@@ -913,8 +980,48 @@ void Renderer::setConeMap(const Image& cone, ConeKind kind) {
     }
     if (cone.channels != 1) throw Error("renderer: the cone map needs 1 channel");
     if (!d->ready) throw Error("renderer used before initialize()");
-    tex = d->uploadTexture(cone, GL_R32F);
+    if (cone.width != d->sceneDepth.width || cone.height != d->sceneDepth.height)
+        throw Error("renderer: the cone map is " + std::to_string(cone.width) + "x" + std::to_string(cone.height) +
+                    ", the depth map " + std::to_string(d->sceneDepth.width) + "x" + std::to_string(d->sceneDepth.height));
+    // Depth and cone ratio side by side: a cone step reads both with one texelFetch (ConeMap.hpp).
+    Image both(cone.width, cone.height, 2);
+    for (std::size_t i = 0; i < cone.pixels.size(); ++i) {
+        both.pixels[2 * i] = d->sceneDepth.pixels[i];
+        both.pixels[2 * i + 1] = cone.pixels[i];
+    }
+    tex = d->uploadTexture(both, GL_RG32F);
 }
+
+void Renderer::setHorizonMap(const HorizonMap& map) {
+    if (map.empty()) {
+        d->horizonTex.reset();
+        d->horizonSectors = 0;
+        return;
+    }
+    if (!d->ready) throw Error("renderer used before initialize()");
+    const Image& s = map.slopes;
+    if (s.channels % 4 || s.channels < 4 || s.channels > 64) throw Error("renderer: the horizon map needs 4 to 64 sectors, a multiple of 4");
+    if (s.width != d->sceneW || s.height != d->sceneH)
+        throw Error("renderer: the horizon map is " + std::to_string(s.width) + "x" + std::to_string(s.height) + ", the depth map " +
+                    std::to_string(d->sceneW) + "x" + std::to_string(d->sceneH));
+    const int layers = s.channels / 4;
+    GlTexture tex = createTexture(*d->context, GL_TEXTURE_2D_ARRAY);
+    d->gl().TextureStorage3D(tex.get(), 1, GL_RGBA16F, s.width, s.height, layers);
+    d->gl().PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    std::vector<float> layer(std::size_t(s.width) * s.height * 4);
+    for (int l = 0; l < layers; ++l) {
+        // Image rows are stored top first; GL's row 0 is v = 0, the bottom.
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x)
+                for (int c = 0; c < 4; ++c)
+                    layer[(std::size_t(s.height - 1 - y) * s.width + x) * 4 + c] = s.at(x, y, 4 * l + c);
+        d->gl().TextureSubImage3D(tex.get(), 0, 0, 0, l, s.width, s.height, 1, GL_RGBA, GL_FLOAT, layer.data());
+    }
+    d->horizonTex = std::move(tex);
+    d->horizonSectors = s.channels;
+}
+
+bool Renderer::hasHorizonMap() const { return bool(d->horizonTex); }
 
 bool Renderer::hasConeMap(ConeKind kind) const { return bool(d->coneTex[kind == ConeKind::Relaxed ? 0 : 1]); }
 

@@ -6,6 +6,7 @@
 #include "core/geometry/Mesh.hpp"
 #include "core/image/Image.hpp"
 #include "core/lighting/MedianCut.hpp"
+#include "core/relief/HorizonMap.hpp"
 #include "render/RenderSettings.hpp"
 
 #include <map>
@@ -79,6 +80,11 @@ public:
     // map is safe for every cone method, merely slower).
     void setConeMap(const Image& cone, ConeKind kind = ConeKind::Relaxed);
     bool hasConeMap(ConeKind kind) const;
+    // The horizon map of the scene's depth (HorizonMap.hpp; e.g. when its background job lands);
+    // empty removes it. Light sets with ShadowMethod::Horizon read it; without one they march.
+    // setScene() removes it. Restart progressive pictures after it.
+    void setHorizonMap(const HorizonMap& map);
+    bool hasHorizonMap() const;
     // Environment lighting: lights in the probe frame (placement and rotation are applied when
     // drawing, from the settings) and the probe's SH9 irradiance.
     void setLightSet(const LightSet& lights);

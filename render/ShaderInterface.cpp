@@ -2,6 +2,7 @@
 
 #include "core/Error.hpp"
 #include "core/project/RenderSettings.hpp"
+#include "core/relief/MaxMip.hpp"
 #include "render/ShaderLibrary.hpp"
 
 #include <cstddef>
@@ -20,7 +21,7 @@ std::string sharedDefines() {
     std::string s;
     const char* methods[] = {"TEXTURE", "NORMAL",   "PARALLAX", "PARALLAX_LIMITED", "PARALLAX_SLOPE",
                              "PARALLAX_ITERATIVE", "LINEAR", "BINARY", "RELIEF", "INTERVAL",
-                             "CONE",    "CONE_SECANT", "CONE_CONSERVATIVE"};
+                             "CONE",    "CONE_SECANT", "CONE_CONSERVATIVE", "MAXMIP"};
     static_assert(std::size(methods) == allMethods.size());
     for (std::size_t i = 0; i < std::size(methods); ++i) s += define("METHOD_" + std::string(methods[i]), long(allMethods[i]));
     const std::pair<DisplayMode, const char*> displays[] = {{DisplayMode::Shaded, "SHADED"},
@@ -43,7 +44,8 @@ std::string sharedDefines() {
          define("FRAME_BLOCK_BINDING", frameBlockBinding) + define("LIGHTS_BINDING", lightsBinding) +
          define("HITS_PASS_LOCATION", hitsPassLocation) +
          define("MASK_UNIT", MaskUnit) + define("MESH_POSITIONS_BINDING", meshPositionsBinding) +
-         define("MESH_INDICES_BINDING", meshIndicesBinding);
+         define("MESH_INDICES_BINDING", meshIndicesBinding) +
+         define("HORIZON_UNIT", HorizonUnit) + define("MAXMIP_UNIT", MaxMipUnit) + define("MAXMIP_MAX_ITERATIONS", maxMipIterations);
     return s;
 }
 
@@ -78,6 +80,7 @@ const BlockMember frameBlockMembers[] = {
     RELIEVO_MEMBER("u_tiling", tiling),             RELIEVO_MEMBER("u_shadows", shadows),
     RELIEVO_MEMBER("u_hasColor", hasColor),         RELIEVO_MEMBER("u_envBackground", envBackground),
     RELIEVO_MEMBER("u_grazingLinearSteps", grazingLinearSteps), RELIEVO_MEMBER("u_filtering", filtering), RELIEVO_MEMBER("u_hasMask", hasMask),
+    RELIEVO_MEMBER("u_horizonShadows", horizonShadows), RELIEVO_MEMBER("u_horizonSectors", horizonSectors),
 };
 #undef RELIEVO_MEMBER
 

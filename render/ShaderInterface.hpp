@@ -10,7 +10,7 @@
 
 namespace relievo::render {
 
-enum TextureUnit : GLuint { DepthUnit = 0, NormalUnit = 1, ColorUnit = 2, ConeUnit = 3, MaskUnit = 4 };
+enum TextureUnit : GLuint { DepthUnit = 0, NormalUnit = 1, ColorUnit = 2, ConeUnit = 3, MaskUnit = 4, MaxMipUnit = 5, HorizonUnit = 6 };
 enum DisplayUnit : GLuint { HdrUnit = 0, EnvironmentUnit = 1 };
 inline constexpr GLuint frameBlockBinding = 0;  // uniform buffer
 inline constexpr GLuint lightsBinding = 0;      // shader storage buffer
@@ -44,8 +44,9 @@ struct FrameBlock {
     std::int32_t coneSteps, lightCount, display, lighting;
     std::int32_t toneMap, tiling, shadows, hasColor;
     std::int32_t envBackground, grazingLinearSteps, filtering, hasMask;
+    std::int32_t horizonShadows, horizonSectors, horizonPad[2];  // horizon-map shadows (HORIZON_UNIT)
 };
-static_assert(sizeof(FrameBlock) == 480);
+static_assert(sizeof(FrameBlock) == 496);
 
 // Throws Error (a programming error) when the driver's layout of FrameParameters in `program`
 // differs from FrameBlock's.

@@ -46,6 +46,8 @@ layout(std140, binding = FRAME_BLOCK_BINDING) uniform FrameParameters {
     int u_grazingLinearSteps;  // > 0: adaptive linear steps, this many at grazing incidence; 0: fixed
     bool u_filtering;          // depth search at the footprint's level of detail (ALGORITHMS.md §3.10)
     bool u_hasMask;            // a geometry image's hole mask is bound (MASK_UNIT)
+    bool u_horizonShadows;     // light sets: shadows from the horizon map (HORIZON_UNIT), not marched
+    int u_horizonSectors;      // its azimuth sectors S (S/4 RGBA layers)
 };
 
 vec3 srgbEncode(vec3 c) {

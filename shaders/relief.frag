@@ -118,6 +118,34 @@ float visibilityToward(vec2 uv, float t, vec3 L) {
 #endif
 }
 
+// Horizon-map shadows (ALGORITHMS.md §11): the S horizon slopes H_j of the hit point (depth per
+// plane width, sector j at azimuth 2πj/S), read once per pixel in S/4 fetches, bilinear between
+// texel centres; each light then costs arithmetic only: visible when L.z > s·H(φ_L)·|L.xy|, H
+// linear between the two nearest sectors.
+layout(binding = HORIZON_UNIT) uniform sampler2DArray u_horizon;
+const int HORIZON_MAX_LAYERS = 16;  // 64 sectors
+vec4 g_horizon[HORIZON_MAX_LAYERS];
+
+void loadHorizon(vec2 uv) {
+    int layers = min(u_horizonSectors / 4, HORIZON_MAX_LAYERS);
+    for (int i = 0; i < layers; ++i) g_horizon[i] = textureLod(u_horizon, vec3(uv, float(i)), 0.0);
+}
+
+float horizonSector(int j) { return g_horizon[j >> 2][j & 3]; }
+
+float horizonVisibility(vec3 L) {
+    if (L.z <= HORIZON_EPSILON) return 0.0;
+    float S = float(u_horizonSectors);
+    float a = atan(L.y, L.x) * (S / (2.0 * PI));
+    a = a < 0.0 ? a + S : a;
+    float j0 = floor(a);
+    float f = a - j0;
+    int i0 = min(int(j0), u_horizonSectors - 1);  // no integer modulo: it is slow on CPU drivers
+    int i1 = i0 + 1 == u_horizonSectors ? 0 : i0 + 1;
+    float H = mix(horizonSector(i0), horizonSector(i1), f);
+    return L.z > u_depthScale * H * length(L.xy) ? 1.0 : 0.0;
+}
+
 void main() {
     setFootprint(v_uv);  // first, in uniform control flow (ALGORITHMS.md §3.10)
     // The wireframe's edge distance needs derivatives, also in uniform control flow.
@@ -226,14 +254,17 @@ void main() {
     if (u_lighting == LIGHTING_LIGHT_SET) {
         // The lights of this pass: L = (ρ/π) Σ E_i max(0, n·l_i) V_i; a progressive frame adds
         // the passes of consecutive ranges.
+        // With horizon-map shadows the pixel reads its horizon once and no light marches a ray.
         vec3 sum = vec3(0.0);
         int end = min(u_lightEnd, u_lightCount);
+        bool horizon = u_horizonShadows && u_shadows;
+        if (horizon) loadHorizon(uv);
         for (int i = max(u_lightFirst, 0); i < end; ++i) {
             vec3 Li = toTangent(u_lights[i].direction.xyz);
             if (Li.z <= HORIZON_EPSILON) continue;  // below the macro-surface's horizon
             float ndl = dot(n, Li);
             if (ndl <= 0.0) continue;
-            sum += u_lights[i].power.rgb * ndl * visibilityToward(uv, t, Li);
+            sum += u_lights[i].power.rgb * ndl * (horizon ? horizonVisibility(Li) : visibilityToward(uv, t, Li));
         }
         o_color = vec4(albedo / PI * sum, 1.0);
         o_ray = vec4(entry, stepUV);

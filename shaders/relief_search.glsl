@@ -17,7 +17,7 @@ vec2 g_footprintDx = vec2(0.0), g_footprintDy = vec2(0.0);
 bool g_footprintSet = false;
 // The level of the depth pyramid every depth fetch of the pixel reads, so that the view ray and
 // its shadow rays search the same surface. Level 0 with filtering off, before the footprint is
-// known, and always for the cone methods, whose cones bound level 0 only.
+// known, and always for the cone methods and maxmip, whose cones and pyramid bound level 0 only.
 float g_depthLod = 0.0;
 
 // GL's isotropic rule: log2 of the longer side of the footprint in texels of a `size` texture;
@@ -31,7 +31,7 @@ void setFootprintFrom(vec2 dx, vec2 dy) {
     g_footprintDx = dx;
     g_footprintDy = dy;
     g_footprintSet = true;
-    g_depthLod = u_filtering && !CONE_METHOD ? max(0.0, footprintLod(vec2(textureSize(u_depth, 0)))) : 0.0;
+    g_depthLod = u_filtering && !CONE_METHOD && METHOD != METHOD_MAXMIP ? max(0.0, footprintLod(vec2(textureSize(u_depth, 0)))) : 0.0;
 }
 
 // Called by main() first, in uniform control flow, with the entry point's uv.
@@ -115,27 +115,94 @@ float secantRefine(vec2 entry, vec2 stepUV, float ta, float tb) {
     return t;
 }
 
-// Cone stepping (ALGORITHMS.md §3): from a point above the surface, advance by c*h/(rho + c), h the
-// gap to the surface below, c the cone ratio there. Returns the bracket to refine. When the
-// cone steps end above the surface, `fallback` linear steps carry on to the end of the volume.
+// The exact intersection in one cell (between four texel centres, read with one gather) of the
+// ray through the point uv at depth z, moving duv and dz per unit t: true with the first hit
+// dtHit ahead (in t), else false with dtExit where the ray leaves the cell (capped at dtMax).
+// Mirrors HeightField::cellHit.
+bool cellHit(vec2 uv, vec2 duv, float z, float dz, float dtMax, out float dtHit, out float dtExit) {
+    vec2 size = vec2(textureSize(u_depth, 0));
+    vec2 P = uv * size - 0.5, dP = duv * size;
+    vec2 cell = vec2(dP.x < 0.0 ? ceil(P.x) - 1.0 : floor(P.x), dP.y < 0.0 ? ceil(P.y) - 1.0 : floor(P.y));
+    vec2 ends = mix(cell, cell + 1.0, greaterThan(dP, vec2(0.0)));
+    float ex = dP.x != 0.0 ? (ends.x - P.x) / dP.x : 1e30, ey = dP.y != 0.0 ? (ends.y - P.y) / dP.y : 1e30;
+    dtExit = max(0.0, min(min(ex, ey), dtMax));
+    // x: (i, j+1), y: (i+1, j+1), z: (i+1, j), w: (i, j): the cell's corners.
+    vec4 g = textureGather(u_depth, (cell + 1.0) / size, 0);
+    ++g_fetches;
+    float A = g.w, B = g.z - g.w, C = g.x - g.w, D = g.w - g.z - g.x + g.y;
+    vec2 a = P - cell;
+    float c0 = A + B * a.x + C * a.y + D * a.x * a.y - z;
+    float c1 = B * dP.x + C * dP.y + D * (a.x * dP.y + dP.x * a.y) - dz;
+    float c2 = D * dP.x * dP.y;
+    dtHit = 0.0;
+    if (c0 <= 0.0) return true;
+    // The smallest root in [0, dtExit] of c2 s² + c1 s + c0 (c0 > 0).
+    float root = -1.0;
+    if (abs(c2) <= 1e-7 * max(abs(c1), abs(c0))) {
+        if (c1 < 0.0) root = -c0 / c1;
+    } else {
+        float disc = c1 * c1 - 4.0 * c2 * c0;
+        if (disc >= 0.0) {
+            float q = -0.5 * (c1 + (c1 >= 0.0 ? sqrt(disc) : -sqrt(disc)));
+            float r0 = q / c2, r1 = q != 0.0 ? c0 / q : r0;
+            float lo = min(r0, r1), hi = max(r0, r1);
+            root = lo >= 0.0 ? lo : hi;
+        }
+    }
+    if (root >= 0.0 && root <= dtExit) {
+        dtHit = root;
+        return true;
+    }
+    return false;
+}
+
+// Cone stepping (ALGORITHMS.md §4). u_cone holds (depth, cone ratio) per texel, read with
+// texelFetch: a ray point over texel k, δ plane widths from the apex's axis, advances by
+// s = (c (d_k − t) − δ) / (ρ + c) and stays in the cone. Where s would be shorter than 1/8 texel
+// of travel (1/1024 of the depth for steep rays), the exact test of the cell under the ray
+// takes over, up to where the ray leaves the cell. Returns the bracket to refine; an exact hit
+// returns tAbove = tInside. Relaxed cones (CONE_RELAXED) may enter the solid once, so their
+// steps test the surface; conservative ones never do. When the steps run out above the surface,
+// `fallback` linear steps carry on to the end of the volume. Mirrors ReliefSearch::coneSteps.
+#define CONE_RELAXED (METHOD == METHOD_CONE || METHOD == METHOD_CONE_SECANT)
 void coneSteps(vec2 entry, vec2 stepUV, int fallback, out float tAbove, out float tInside) {
     float rho = length(vec2(stepUV.x, stepUV.y * u_aspect));
-    float t = 0.0, prev = 0.0;
-    bool inside = false;
+    ivec2 size = textureSize(u_cone, 0);
+    vec2 fsize = vec2(size);
+    float minStep = min(rho > 0.0 ? 0.125 / (fsize.x * rho) : 1e30, 1.0 / 1024.0);
+    float t = 0.0;
+    tAbove = 0.0;
+    tInside = 1.0;
     for (int i = 0; i < u_coneSteps; ++i) {
-        float h = gapAt(entry, stepUV, t);
-        if (h <= 0.0) { inside = true; break; }
-        float c = texture(u_cone, rayUV(entry, stepUV, t)).r;
+        vec2 uv = rayUV(entry, stepUV, t);
+        float z = t - (t * t) * g_rayBend;
+        vec2 k = floor(uv * fsize);
+        vec2 kc = u_tiling ? k : clamp(k, vec2(0.0), fsize - 1.0);
+        vec2 off = uv - (kc + 0.5) / fsize;
+        float delta = length(vec2(off.x, off.y * u_aspect));
+        vec2 wrapped = kc - fsize * floor(kc / fsize);
+        vec2 dc = texelFetch(u_cone, ivec2(wrapped), 0).rg;
         ++g_fetches;
-        float dt = rho + c > 0.0 ? c * h / (rho + c) : h;
-        prev = t;
-        t = min(t + dt, 1.0);
-    }
-    if (!inside) inside = gapAt(entry, stepUV, t) <= 0.0;
-    if (inside) {
-        tAbove = prev;
-        tInside = t;
-        return;
+        float s = rho + dc.y > 0.0 ? (dc.y * (dc.x - z) - delta) / (rho + dc.y) : -1.0;
+        if (s >= minStep) {
+            float next = min(t + s, 1.0);
+            if ((CONE_RELAXED || next >= 1.0) && gapAt(entry, stepUV, next) <= 0.0) {
+                tAbove = t;
+                tInside = next;
+                return;
+            }
+            t = next;
+            continue;
+        }
+        // The ray's local direction (the curved ray's tangent; the straight ray itself on planes).
+        vec2 duv = stepUV + (2.0 * t) * g_rayCurveUV;
+        float dz = 1.0 - (2.0 * t) * g_rayBend;
+        float dtHit, dtExit;
+        if (cellHit(uv, duv, z, dz, 1.0 - t, dtHit, dtExit)) {
+            tAbove = tInside = t + dtHit;
+            return;
+        }
+        t += dtExit;
     }
     float dt = (1.0 - t) / float(fallback);
     tAbove = t;
@@ -150,6 +217,10 @@ void coneSteps(vec2 entry, vec2 stepUV, int fallback, out float tAbove, out floa
     }
 }
 
+#if METHOD == METHOD_MAXMIP
+float maxmipTrace(vec2 entry, vec2 stepUV);  // maxmip.glsl, appended after this file
+#endif
+
 // The search of the searching methods; also reused, unchanged, for the shadow rays.
 float searchRay(vec2 entry, vec2 stepUV) {
     // Without a footprint from main(), the view ray's entry gives it (its call is the first, in
@@ -160,12 +231,14 @@ float searchRay(vec2 entry, vec2 stepUV) {
 #if CONE_METHOD
     float ta, tb;
     coneSteps(entry, stepUV, steps, ta, tb);
-    if (tb <= 0.0) return 0.0;
+    if (tb <= 0.0 || ta == tb) return tb;  // an exact hit (or the top)
 #if METHOD == METHOD_CONE_SECANT
     return secantRefine(entry, stepUV, ta, tb);
 #else
     return binaryRefine(entry, stepUV, ta, tb);
 #endif
+#elif METHOD == METHOD_MAXMIP
+    return maxmipTrace(entry, stepUV);
 #elif METHOD == METHOD_BINARY
     return binaryRefine(entry, stepUV, 0.0, 1.0);
 #else

@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 
 namespace relievo::cli {
@@ -199,7 +200,8 @@ int runCompare(const std::string& size, int frames, const std::string& jsonPath,
         r.fetches = acc.pixels.empty() ? 0 : sum / acc.pixels.size();
         return r;
     };
-    const Method methods[] = {Method::Relief, Method::Interval, Method::Cone, Method::ConeSecant, Method::ConeConservative};
+    const Method methods[] = {Method::Relief,     Method::Interval,         Method::Cone,
+                              Method::ConeSecant, Method::ConeConservative, Method::MaxMip};
     nlohmann::json rows = nlohmann::json::array();
     std::printf("Relievo comparison: %dx%d, %d frames, %s, shadows off (fetches of the view ray only)\n", width, height, frames,
                 scene.name.c_str());
@@ -219,7 +221,8 @@ int runCompare(const std::string& size, int frames, const std::string& jsonPath,
             // Tune the method's main step count to relief's fetch budget (fetches grow with it).
             render::RenderSettings eq = s;
             int* knob = m == Method::Interval ? &eq.steps.linear : (m == Method::Relief ? &eq.steps.linear : &eq.steps.cone);
-            if (m != Method::Relief) {
+            // maxmip is exact: it has no step count to tune, its row repeats its default.
+            if (m != Method::Relief && m != Method::MaxMip) {
                 int lo = 1, hi = 128;
                 while (lo < hi) {
                     const int mid = (lo + hi) / 2;
@@ -235,15 +238,37 @@ int runCompare(const std::string& size, int frames, const std::string& jsonPath,
                     if (std::fabs(below - budget) < std::fabs(measure(eq, false).fetches - budget)) *knob = lo - 1;
                 }
             }
-            const Result equal = m == Method::Relief ? def : measure(eq, true);
+            const Result equal = m == Method::Relief || m == Method::MaxMip ? def : measure(eq, true);
             auto stepsText = [&](const StepCounts& st) {
+                if (m == Method::MaxMip) return std::string("exact");
                 if (methodUsesConeMap(m)) return "C" + std::to_string(st.cone);
                 return "N" + std::to_string(st.linear);
             };
             std::printf("%-5.0f %-18s %-8s %16s %9.2f %7.1f%% %9.1f | %-10s %9.2f %7.1f%% %9.1f\n", el,
                         std::string(methodName(m)).c_str(), "default", stepsText(s.steps).c_str(), def.ms, 100 * def.within,
                         def.fetches, stepsText(eq.steps).c_str(), equal.ms, 100 * equal.within, equal.fetches);
+            // What relief mapping needs to be as accurate: the fewest linear steps (from 10 up)
+            // whose share of hits within one texel reaches this method's, and its fetches.
+            nlohmann::json match = nullptr;
+            if (m != Method::Relief && m != Method::Interval) {
+                render::RenderSettings r = base;
+                Result got{0, 0, 0, 0};
+                int n = 0;
+                for (int candidate : {10, 12, 16, 20, 24, 32, 48, 64, 96, 128, 192, 256}) {
+                    r.steps.linear = candidate;
+                    got = measure(r, false);
+                    n = candidate;
+                    if (got.within >= def.within) break;
+                }
+                const bool reached = got.within >= def.within;
+                std::printf("%-5s %-18s relief to match: %s%d, %.1f%%, %.1f fetches = %.2fx\n", "",
+                            std::string(methodName(m)).c_str(), reached ? "N" : "not reached at N", n, 100 * got.within,
+                            got.fetches, def.fetches > 0 ? got.fetches / def.fetches : 0.0);
+                match = {{"reached", reached}, {"linear_steps", n}, {"within_one_texel", got.within},
+                         {"fetches", got.fetches}, {"fetch_ratio", def.fetches > 0 ? got.fetches / def.fetches : 0.0}};
+            }
             rows.push_back({{"elevation", el},
+                            {"relief_to_match", match},
                             {"method", methodName(m)},
                             {"default", {{"gpu_ms", def.ms}, {"within_one_texel", def.within}, {"mean_error_texels", def.meanError}, {"fetches", def.fetches}}},
                             {"equal_fetches", {{"steps", stepsText(eq.steps)}, {"gpu_ms", equal.ms}, {"within_one_texel", equal.within},
@@ -258,6 +283,27 @@ int runCompare(const std::string& size, int frames, const std::string& jsonPath,
 
 // The seed's Table 1: frame time per number of median-cut lights (demo sky) for relief,
 // interval and relaxed cone stepping, each light with its relief self-shadow.
+// Mean |a − b| of the red, green and blue radiance over the pixels both cover, and the mean of
+// `lit` there: the horizon-map shadows' error against marched ones, as a share of the lit picture.
+struct RadianceDifference {
+    double meanAbs = 0, meanLit = 0;
+};
+RadianceDifference radianceDifference(const Image& a, const Image& b, const Image& lit) {
+    RadianceDifference d;
+    std::size_t n = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            if (a.at(x, y, 3) < 0.5f || b.at(x, y, 3) < 0.5f || lit.at(x, y, 3) < 0.5f) continue;
+            for (int c = 0; c < 3; ++c) {
+                d.meanAbs += std::fabs(double(a.at(x, y, c)) - b.at(x, y, c));
+                d.meanLit += lit.at(x, y, c);
+            }
+            n += 3;
+        }
+    if (n) d.meanAbs /= double(n), d.meanLit /= double(n);
+    return d;
+}
+
 int runLightsBench(const std::string& size, int frames, const std::string& jsonPath, const std::string& counts,
                    const BenchQuality& q, const Project& measured) {
     std::vector<int> lightCounts;
@@ -270,34 +316,77 @@ int runLightsBench(const std::string& size, int frames, const std::string& jsonP
     lit.probe.demoSky = true;
     lit.render.lighting = LightingMode::LightSet;
     q.apply(lit.render);
+    // The horizon map of the measured depth (cached like cone maps; its build is not timed here).
+    HorizonMapOptions ho;
+    ho.tiling = lit.render.tiling;
+    scene.renderer.setHorizonMap(horizonMapFor(scene.model.depth, ho, ConeCache::defaultFolder()));
     const Method methods[] = {Method::Relief, Method::Interval, Method::Cone};
+    const ShadowMethod shadowMethods[] = {ShadowMethod::March, ShadowMethod::Horizon};
+    auto column = [](Method m, ShadowMethod sm) {
+        return std::string(methodName(m)) + (sm == ShadowMethod::Horizon ? "+hz" : "");
+    };
     std::printf("Relievo lights bench: %dx%d, %s, procedural sky, floor placement, shadows on\n", scene.width, scene.height,
                 scene.name.c_str());
-    std::printf("%8s %14s %14s %14s   (ms per frame, median)\n", "lights", "relief", "interval", "cone");
+    std::printf("march: a shadow ray per light; +hz: horizon-map shadows (%d sectors); err: mean |radiance − marched relief| "
+                "as %% of the mean unshadowed radiance\n",
+                ho.sectors);
+    std::printf("%8s", "lights");
+    for (ShadowMethod sm : shadowMethods)
+        for (Method m : methods) std::printf(" %12s", column(m, sm).c_str());
+    std::printf(" %9s   (ms per frame, median)\n", "err %");
     nlohmann::json rows = nlohmann::json::array();
+    std::map<std::string, std::vector<double>> times;
     for (int n : lightCounts) {
         lit.probe.lightCount = n;
         const scene::Environment env = scene::buildEnvironment(*scene::environmentKey(lit));
         render::uploadEnvironment(scene.renderer, &env);
         std::printf("%8d", n);
         nlohmann::json row = {{"lights", n}};
-        for (Method m : methods) {
-            render::RenderSettings s = lit.render;
-            s.method = m;
-            scene.renderer.render(s, scene.target->framebuffer(), scene.width, scene.height);
-            std::vector<double> gpu;
-            const int runs = std::max(1, frames * 32 / n);
-            for (int i = 0; i < runs; ++i)
-                gpu.push_back(scene.renderer.render(s, scene.target->framebuffer(), scene.width, scene.height).gpuMilliseconds);
-            const double ms = median(gpu);
-            std::printf(" %14.1f", ms);
-            std::fflush(stdout);
-            row[std::string(methodName(m))] = ms;
-        }
-        std::printf("\n");
+        for (ShadowMethod sm : shadowMethods)
+            for (Method m : methods) {
+                render::RenderSettings s = lit.render;
+                s.method = m;
+                s.shadowMethod = sm;
+                scene.renderer.render(s, scene.target->framebuffer(), scene.width, scene.height);
+                std::vector<double> gpu;
+                const int runs = std::max(1, frames * 32 / n);
+                for (int i = 0; i < runs; ++i)
+                    gpu.push_back(scene.renderer.render(s, scene.target->framebuffer(), scene.width, scene.height).gpuMilliseconds);
+                const double ms = median(gpu);
+                std::printf(" %12.1f", ms);
+                std::fflush(stdout);
+                row[column(m, sm)] = ms;
+                times[column(m, sm)].push_back(ms);
+            }
+        // The horizon map's error on the relief method: against marched shadows, over the lit picture.
+        render::RenderSettings s = lit.render;
+        s.method = Method::Relief;
+        s.shadowMethod = ShadowMethod::March;
+        scene.renderer.render(s, scene.target->framebuffer(), scene.width, scene.height);
+        const Image marched = scene.renderer.readRadiance();
+        s.shadowMethod = ShadowMethod::Horizon;
+        scene.renderer.render(s, scene.target->framebuffer(), scene.width, scene.height);
+        const Image horizon = scene.renderer.readRadiance();
+        s.shadows = false;
+        scene.renderer.render(s, scene.target->framebuffer(), scene.width, scene.height);
+        const Image unshadowed = scene.renderer.readRadiance();
+        const RadianceDifference d = radianceDifference(horizon, marched, unshadowed);
+        const double percent = d.meanLit > 0 ? 100.0 * d.meanAbs / d.meanLit : 0.0;
+        std::printf(" %9.2f\n", percent);
+        row["horizon_error_percent"] = percent;
         rows.push_back(row);
     }
-    if (!jsonPath.empty()) writeJsonFile(jsonPath, {{"size", {scene.width, scene.height}}, {"maps", scene.name}, {"rows", rows}});
+    if (lightCounts.size() >= 2) {
+        std::printf("%8s", ("x" + std::to_string(lightCounts.back()) + "/" + std::to_string(lightCounts.front())).c_str());
+        for (ShadowMethod sm : shadowMethods)
+            for (Method m : methods) {
+                const auto& t = times[column(m, sm)];
+                std::printf(" %11.1fx", t.front() > 0 ? t.back() / t.front() : 0.0);
+            }
+        std::printf("\n");
+    }
+    if (!jsonPath.empty())
+        writeJsonFile(jsonPath, {{"size", {scene.width, scene.height}}, {"maps", scene.name}, {"horizon_sectors", ho.sectors}, {"rows", rows}});
     return 0;
 }
 

@@ -5,6 +5,7 @@
 
 #include "core/Error.hpp"
 #include "core/Limits.hpp"
+#include "core/Progress.hpp"
 #include "core/image/ImageIO.hpp"
 #include "core/io/OutputSet.hpp"
 #include "core/lighting/LightSet.hpp"
@@ -19,6 +20,26 @@
 namespace relievo::cli {
 
 namespace {
+
+// Times the median cut inside the environment build: medianCut reports 0 as it starts and 1 once
+// its lights are summed, after the probe is decoded and before the SH9 and integral passes. The
+// last 0 before the first 1 starts the clock.
+class CutClock : public Progress {
+public:
+    void report(double fraction) override {
+        const auto now = std::chrono::steady_clock::now();
+        if (ended_) return;
+        if (fraction == 0.0) start_ = now, started_ = true;
+        else if (fraction == 1.0 && started_) end_ = now, ended_ = true;
+    }
+    bool cancelled() const override { return false; }
+    bool measured() const { return ended_; }
+    double milliseconds() const { return std::chrono::duration<double, std::milli>(end_ - start_).count(); }
+
+private:
+    std::chrono::steady_clock::time_point start_, end_;
+    bool started_ = false, ended_ = false;
+};
 
 struct LightsArgs {
     std::string probe, output, exr, overlay, sampler = "median-cut";
@@ -41,9 +62,8 @@ int runLights(const LightsArgs& a) {
     project.probe.demoSky = a.sky;
     project.probe.probePath = a.sky ? std::string() : a.probe;
     project.probe.lightCount = a.count;
-    const auto t0 = std::chrono::steady_clock::now();
-    const scene::Environment env = scene::buildEnvironment(*scene::environmentKey(project));
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    CutClock clock;
+    const scene::Environment env = scene::buildEnvironment(*scene::environmentKey(project), &clock);
     warn(env.warnings);
     LightSet lights = *env.lights;
     lights.probe = a.sky ? "procedural sky" : a.probe;
@@ -54,8 +74,13 @@ int runLights(const LightsArgs& a) {
             writeImage(tmp, scene::buildProbePreview(env, 0.0, env.probe->width), {PixelFormat::UInt8});
         });
     outputs.commit();
-    std::printf("%d lights from %dx%d in %.2f ms; wrote %s\n", int(lights.lights.size()), env.probe->width,
-                env.probe->height, ms, a.output.c_str());
+    // The time is the median cut's alone (band table, splits, per-region sums), not the decoding.
+    if (clock.measured())
+        std::printf("%d lights from %dx%d: median cut in %.2f ms (the probe's decoding not included); wrote %s\n",
+                    int(lights.lights.size()), env.probe->width, env.probe->height, clock.milliseconds(), a.output.c_str());
+    else
+        std::printf("%d lights from %dx%d; wrote %s\n", int(lights.lights.size()), env.probe->width, env.probe->height,
+                    a.output.c_str());
     return 0;
 }
 
@@ -63,7 +88,8 @@ int runLights(const LightsArgs& a) {
 
 void addLightsCommand(CLI::App& app, Commands& commands) {
     auto a = std::make_shared<LightsArgs>();
-    auto* sub = app.add_subcommand("lights", "Median-cut lights from an HDR probe (ALGORITHMS.md §5)");
+    auto* sub = app.add_subcommand("lights", "Median-cut lights from an HDR probe (ALGORITHMS.md §5); prints the median cut's "
+                                              "time (band table, splits, region sums; not the probe's decoding)");
     sub->add_option("--probe", a->probe, "Lat-long probe (EXR, HDR, float TIFF)");
     sub->add_flag("--sky", a->sky, "Use the procedural demo sky");
     sub->add_option("--count", a->count, "Number of lights (1.." + std::to_string(limits::maxMedianCutLights) + ")")

@@ -52,6 +52,8 @@ struct RenderArgs {
     std::string lightColor = "1,1,1";
     float ambient = 0.1f, specular = 0.3f, shininess = 32.0f;
     std::string shadows = "on";
+    std::string shadowMethod = "march";
+    double lightCutoff = 0.0;
     float exposure = 0.0f;
     std::string toneMap = "clamp";
     std::string display = "shaded";
@@ -113,6 +115,11 @@ RenderSettings settingsFrom(const RenderArgs& a) {
     s.material = {a.ambient, a.specular, a.shininess};
     if (a.shadows != "on" && a.shadows != "off") throw Error("--shadows: expected on or off, got '" + a.shadows + "'");
     s.shadows = a.shadows == "on";
+    const auto shadowMethod = shadowMethodTable().valueOf(a.shadowMethod);
+    if (!shadowMethod) throw Error("--shadow-method: expected " + shadowMethodTable().list() + ", got '" + a.shadowMethod + "'");
+    s.shadowMethod = ShadowMethod(*shadowMethod);
+    if (!(a.lightCutoff >= 0.0 && a.lightCutoff <= 1.0)) throw Error("--light-cutoff: expected a fraction from 0 to 1");
+    s.lightCutoff = a.lightCutoff;
     s.exposure = a.exposure;
     if (a.toneMap == "clamp") s.toneMap = ToneMap::Clamp;
     else if (a.toneMap == "reinhard") s.toneMap = ToneMap::Reinhard;
@@ -329,6 +336,15 @@ int runRender(const RenderArgs& a) {
     renderer.initialize(render::HeadlessContext::loader());
     renderer.setScene({products.model.depth, products.normals, products.model.color, products.cone, products.coneKind});
     if (macro) renderer.setMesh(macro->mesh, macro->holeMask);
+    if (project.render.shadowMethod == ShadowMethod::Horizon && project.render.lighting == LightingMode::LightSet &&
+        project.render.shadows) {
+        TerminalProgress bar("horizon map");
+        HorizonMapOptions ho;
+        ho.tiling = project.render.tiling;
+        std::string message;
+        renderer.setHorizonMap(horizonMapFor(products.model.depth, ho, ConeCache::defaultFolder(), &bar, nullptr, &message));
+        if (!message.empty()) std::cerr << "relievo-cli: " << message << "\n";
+    }
     render::uploadEnvironment(renderer, environment ? &*environment : nullptr);
     render::OffscreenTarget target(renderer);
     target.resize(width, height);
@@ -403,6 +419,12 @@ void addRenderCommand(CLI::App& app, Commands& commands) {
     render->add_option("--specular", r->specular, "Specular strength")->check(CLI::NonNegativeNumber)->capture_default_str();
     render->add_option("--shininess", r->shininess, "Blinn-Phong exponent")->check(CLI::PositiveNumber)->capture_default_str();
     render->add_option("--shadows", r->shadows, "Self-shadows: on or off")->capture_default_str();
+    render->add_option("--shadow-method", r->shadowMethod,
+                       "Light sets' shadows: march (a ray per light) or horizon (the horizon map, one lookup per pixel)")
+        ->capture_default_str();
+    render->add_option("--light-cutoff", r->lightCutoff,
+                       "Light sets: drop lights under this fraction of the brightest light's luminance (0 = none)")
+        ->capture_default_str();
     render->add_option("--exposure", r->exposure, "Exposure in EV (PNG output)")->capture_default_str();
     render->add_option("--tonemap", r->toneMap, "Tone curve for PNG: clamp, reinhard or aces")->capture_default_str();
     render->add_option("--display", r->display, "What to show: " + displayTable().list())->capture_default_str();

@@ -38,6 +38,17 @@ std::uint64_t hashDepth(const Image& depth) {
 
 namespace {
 
+constexpr double kHalfPi = 1.57079632679489661923;
+constexpr double kQuarterPi = 0.78539816339744830962;
+// Refinement of a cell: a box stops when its lower bound is within this share of the ratio at
+// its centre, or at these depths (1/64 of a cell; polar boxes: 1/128 of the quadrant's angle).
+constexpr double kTightness = 0.01;
+constexpr int kMaxDepthBox = 6;
+constexpr int kMaxDepthPolar = 7;
+// The relaxed cones' start square: the texel's square widened by 1/64 texel, against the
+// rounding of the position a shader computes the texel from.
+constexpr double kSquareHalfWidth = 0.5 + 1.0 / 64.0;
+
 // Bounds of one cell, or of a block of cells (a quadtree node).
 struct Bounds {
     double dmin = 1e300;
@@ -53,6 +64,16 @@ double maxProduct(double a1, double a2, double b1, double b2) {
     return std::max(std::max(a1 * b1, a1 * b2), std::max(a2 * b1, a2 * b2));
 }
 
+// One cell's bilinear patch: d(u, w) over local u, w in [0, 1] from its corner values (x right,
+// y down); the lerp form is exact at the corners.
+struct Patch {
+    double v00, v10, v01, v11;
+    double at(double u, double w) const { return (v00 * (1 - u) + v10 * u) * (1 - w) + (v01 * (1 - u) + v11 * u) * w; }
+    double B() const { return v10 - v00; }
+    double C() const { return v01 - v00; }
+    double D() const { return v00 - v10 - v01 + v11; }
+};
+
 // The surface's cells in grid units (texel centres at integer points, x right, y down).
 class Cells {
 public:
@@ -65,9 +86,8 @@ public:
         // Filled row by row (reserve, then push_back): first touching this memory is slow on
         // some machines, and a cancel must be seen between rows, not after the whole array.
         cells_.reserve(std::size_t(cw_) * ch_);
-        gradMax_.reserve(std::size_t(cw_) * ch_);
+        patches_.reserve(std::size_t(cw_) * ch_);
         std::vector<int> colIndex(std::size_t(cw_) + 1), rowIndex(std::size_t(ch_) + 1);
-        auto wrapOrClamp = [&](int v, int n) { return tiling ? ((v % n) + n) % n : std::clamp(v, 0, n - 1); };
         for (int a = 0; a <= cw_; ++a) colIndex[a] = wrapOrClamp(a - off_, W_);
         for (int b = 0; b <= ch_; ++b) rowIndex[b] = wrapOrClamp(b - off_, H_);
         for (int b = 0; b < ch_; ++b) {
@@ -76,43 +96,28 @@ public:
             const float* r1 = depth.pixels.data() + std::size_t(rowIndex[b + 1]) * W_;
             for (int a = 0; a < cw_; ++a) {
                 const int x0 = colIndex[a], x1 = colIndex[a + 1];
-                const double v00 = r0[x0], v10 = r0[x1], v01 = r1[x0], v11 = r1[x1];
-                const double B = v10 - v00, C = v01 - v00, D = v00 - v10 - v01 + v11;
+                const Patch p{r0[x0], r0[x1], r1[x0], r1[x1]};
+                const double B = p.B(), C = p.C(), D = p.D();
                 Bounds& c = cells_.emplace_back();
-                c.dmin = std::min(std::min(v00, v10), std::min(v01, v11));
+                c.dmin = std::min(std::min(p.v00, p.v10), std::min(p.v01, p.v11));
                 c.gxlo = std::min(B, B + D), c.gxhi = std::max(B, B + D);
                 c.gylo = std::min(C, C + D), c.gyhi = std::max(C, C + D);
-                double g2 = 0;
-                for (int fx = 0; fx <= 1; ++fx)
-                    for (int fy = 0; fy <= 1; ++fy) {
-                        const double gx = B + D * fy, gy = C + D * fx;
-                        g2 = std::max(g2, gx * gx + gy * gy);
-                    }
-                gradMax_.push_back(std::sqrt(g2));
+                patches_.push_back(p);
             }
         }
     }
-    double texel(int x, int y) const {
-        if (tiling_) {
-            x = ((x % W_) + W_) % W_;
-            y = ((y % H_) + H_) % H_;
-        } else {
-            x = std::clamp(x, 0, W_ - 1);
-            y = std::clamp(y, 0, H_ - 1);
-        }
-        return img_.at(x, y, 0);
-    }
+    int wrapOrClamp(int v, int n) const { return tiling_ ? ((v % n) + n) % n : std::clamp(v, 0, n - 1); }
+    double texel(int x, int y) const { return img_.at(wrapOrClamp(x, W_), wrapOrClamp(y, H_), 0); }
     int W_, H_, off_, cw_, ch_;
     const Image& img_;
     bool tiling_;
     std::vector<Bounds> cells_;
-    std::vector<double> gradMax_;
+    std::vector<Patch> patches_;
 };
 
-// Everything about one texel's footprint the constraints need.
-struct Footprint {
-    double fx0, fx1, fy0, fy1;  // grid units
-    double dF;                  // largest depth over the footprint
+// The apex of one texel: its centre (grid units) and depth.
+struct Apex {
+    double px, py, dk;
     int i, j;
 };
 
@@ -121,6 +126,7 @@ public:
     ConeSolver(const Image& depth, const ConeMapOptions& o, Progress* progress = nullptr)
         : cells_(depth, o.tiling, progress), o_(o) {
         invW_ = 1.0 / depth.width;
+        relaxed_ = o.kind == ConeKind::Relaxed;
         // Periodic images to visit when tiling: enough to cover the largest possible cone radius
         // (maxRatio plane widths per unit depth, depth differences at most 1) plus the block.
         if (o.tiling) {
@@ -130,111 +136,177 @@ public:
         }
     }
 
-    // The texel's square, widened by 1/64 texel so that a point a rounding error outside it
-    // (the GPU picks the nearest texel with limited precision) is still covered.
-    static constexpr double halfWidth = 0.5 + 1.0 / 64.0;
+    Apex apex(int i, int j) const { return {double(i), double(j), cells_.texel(i, j), i, j}; }
 
-    Footprint footprint(int i, int j) const {
-        Footprint f{i - halfWidth, i + halfWidth, j - halfWidth, j + halfWidth, -1e300, i, j};
-        // The bilinear surface's largest depth over the square: the square meets four cells
-        // along x = i and y = j, and a bilinear patch takes its extremes at its corners.
-        auto bilinear = [&](double x, double y) {
-            const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-            const double fx = x - x0, fy = y - y0;
-            return (cells_.texel(x0, y0) * (1 - fx) + cells_.texel(x0 + 1, y0) * fx) * (1 - fy) +
-                   (cells_.texel(x0, y0 + 1) * (1 - fx) + cells_.texel(x0 + 1, y0 + 1) * fx) * fy;
-        };
-        for (double dy : {-halfWidth, 0.0, halfWidth})
-            for (double dx : {-halfWidth, 0.0, halfWidth}) f.dF = std::max(f.dF, bilinear(i + dx, j + dy));
-        return f;
+    // May a point of the box [x0,x1]×[y0,y1] (grid units) with gradient in the given ranges fall
+    // away from some start q of the apex's square?
+    bool mayFallAway(double gxlo, double gxhi, double gylo, double gyhi, double x0, double x1, double y0, double y1,
+                     const Apex& a) const {
+        const double h = kSquareHalfWidth;
+        const double rx0 = x0 - (a.px + h), rx1 = x1 - (a.px - h), ry0 = y0 - (a.py + h), ry1 = y1 - (a.py - h);
+        return maxProduct(gxlo, gxhi, rx0, rx1) + maxProduct(gylo, gyhi, ry0, ry1) > 0.0;
     }
 
-    // Cell (a, b) in storage indices, shifted by (sx, sy) grid units (a periodic image).
-    bool inNearBlock(int a, int b, int sx, int sy, const Footprint& f) const {
-        const int x = a - cells_.off_ + sx, y = b - cells_.off_ + sy;
-        return x >= f.i - 2 && x <= f.i + 1 && y >= f.j - 2 && y <= f.j + 1;
+    // Lower bound of the ratio over the box (grid units) with these bounds, or +inf when it
+    // cannot constrain (not above the apex, or, relaxed, never falling away).
+    double boxBound(const Bounds& c, double x0, double x1, double y0, double y1, const Apex& a) const {
+        return boxBound(c, x0, x1, y0, y1, a, relaxed_);
+    }
+    double boxBound(const Bounds& c, double x0, double x1, double y0, double y1, const Apex& a, bool relaxed) const {
+        if (!(c.dmin < a.dk)) return INFINITY;
+        if (relaxed && !mayFallAway(c.gxlo, c.gxhi, c.gylo, c.gyhi, x0, x1, y0, y1, a)) return INFINITY;
+        const double dx = std::max({0.0, x0 - a.px, a.px - x1});
+        const double dy = std::max({0.0, y0 - a.py, a.py - y1});
+        return std::sqrt(dx * dx + dy * dy) * invW_ / (a.dk - c.dmin);
     }
 
-    bool mayFallAway(const Bounds& c, double x0, double x1, double y0, double y1, const Footprint& f) const {
-        const double rx0 = x0 - f.fx1, rx1 = x1 - f.fx0, ry0 = y0 - f.fy1, ry1 = y1 - f.fy0;
-        return maxProduct(c.gxlo, c.gxhi, rx0, rx1) + maxProduct(c.gylo, c.gyhi, ry0, ry1) > 0.0;
+    // Whether a point of the patch at local (u, w), grid position (x, y), constrains the cone,
+    // and its ratio.
+    double pointRatio(const Patch& p, double u, double w, double x, double y, const Apex& a, bool exactApex) const {
+        return pointRatio(p, u, w, x, y, a, exactApex, relaxed_);
+    }
+    double pointRatio(const Patch& p, double u, double w, double x, double y, const Apex& a, bool exactApex, bool relaxed) const {
+        const double d = p.at(u, w);
+        if (!(d < a.dk)) return INFINITY;
+        const double rx = x - a.px, ry = y - a.py;
+        if (relaxed) {
+            const double gx = p.B() + p.D() * w, gy = p.C() + p.D() * u;
+            // Falls away from the apex itself (the definition sampled), or from some q of its
+            // square (what is stored).
+            const double reach = exactApex ? 0.0 : kSquareHalfWidth * (std::fabs(gx) + std::fabs(gy));
+            if (!(gx * rx + gy * ry + reach > 0.0)) return INFINITY;
+        }
+        return std::sqrt(rx * rx + ry * ry) * invW_ / (a.dk - d);
     }
 
-    // Lower bound of the ratio any point of the box (grid units) allows, or +inf when the box
-    // cannot constrain (not above the footprint, or, relaxed, never falling away from it).
-    double boxRatio(const Bounds& c, double x0, double x1, double y0, double y1, const Footprint& f) const {
-        if (!(c.dmin < f.dF)) return INFINITY;
-        if (o_.kind == ConeKind::Relaxed && !mayFallAway(c, x0, x1, y0, y1, f)) return INFINITY;
-        const double dx = std::max({0.0, x0 - f.fx1, f.fx0 - x1});
-        const double dy = std::max({0.0, y0 - f.fy1, f.fy0 - y1});
-        return std::sqrt(dx * dx + dy * dy) * invW_ / (f.dF - c.dmin);
+    // Branch and bound over a sub-box [u0,u1]×[w0,w1] of the cell with corner (ox, oy). Which
+    // boxes are refined depends on the conservative bounds only (`parentC`), so both kinds refine
+    // the same boxes and relaxed ≥ conservative holds texel by texel; `parent` is the bound of
+    // the kind computed, the largest along the path (so a box's bound never falls below its
+    // parent's and pruning against the current c cannot change the result).
+    double refineBox(const Patch& p, double ox, double oy, double u0, double u1, double w0, double w1, int depth,
+                     double parent, double parentC, double c, const Apex& a) const {
+        Bounds b;
+        b.dmin = std::min(std::min(p.at(u0, w0), p.at(u1, w0)), std::min(p.at(u0, w1), p.at(u1, w1)));
+        const double B = p.B(), C = p.C(), D = p.D();
+        b.gxlo = std::min(B + D * w0, B + D * w1), b.gxhi = std::max(B + D * w0, B + D * w1);
+        b.gylo = std::min(C + D * u0, C + D * u1), b.gyhi = std::max(C + D * u0, C + D * u1);
+        const double boundC = std::max(parentC, boxBound(b, ox + u0, ox + u1, oy + w0, oy + w1, a, false));
+        const double bound = relaxed_ ? std::max(parent, boxBound(b, ox + u0, ox + u1, oy + w0, oy + w1, a, true)) : boundC;
+        if (bound >= c) return c;
+        const double um = 0.5 * (u0 + u1), wm = 0.5 * (w0 + w1);
+        if (depth >= kMaxDepthBox || boundC >= (1.0 - kTightness) * pointRatio(p, um, wm, ox + um, oy + wm, a, false, false))
+            return std::min(c, bound);
+        c = refineBox(p, ox, oy, u0, um, w0, wm, depth + 1, bound, boundC, c, a);
+        c = refineBox(p, ox, oy, um, u1, w0, wm, depth + 1, bound, boundC, c, a);
+        c = refineBox(p, ox, oy, u0, um, wm, w1, depth + 1, bound, boundC, c, a);
+        c = refineBox(p, ox, oy, um, u1, wm, w1, depth + 1, bound, boundC, c, a);
+        return c;
     }
 
-    // The near block: 4x4 cells around the texel. A near cell C that constrains allows the
-    // larger of its distance bound and 1/L, with L the largest gradient norm over the cells of
-    // the bounding box of F and C (the segment from any q in F to any x in C stays in it).
-    double nearRatio(const Footprint& f) const {
-        auto index = [&](int x, int y, std::size_t& idx) {
-            int a = x + cells_.off_, b = y + cells_.off_;
-            if (cells_.tiling_) {
-                a = ((a % cells_.cw_) + cells_.cw_) % cells_.cw_;
-                b = ((b % cells_.ch_) + cells_.ch_) % cells_.ch_;
-            } else if (a < 0 || b < 0 || a >= cells_.cw_ || b >= cells_.ch_) {
-                return false;  // beyond the clamped border: dominated by the border cells
-            }
-            idx = std::size_t(b) * cells_.cw_ + a;
-            return true;
-        };
-        double ratio = INFINITY;
-        for (int y = f.j - 2; y <= f.j + 1; ++y)
-            for (int x = f.i - 2; x <= f.i + 1; ++x) {
-                std::size_t idx;
-                if (!index(x, y, idx)) continue;
-                const Bounds& c = cells_.cells_[idx];
-                const double b = boxRatio(c, double(x), double(x + 1), double(y), double(y + 1), f);
-                if (!std::isfinite(b)) continue;  // does not constrain
-                // F spans cells i-1..i (x) and j-1..j (y); the box of F and C:
-                const int x0 = std::min(x, f.i - 1), x1 = std::max(x, f.i), y0 = std::min(y, f.j - 1), y1 = std::max(y, f.j);
-                double L = 0.0;
-                Bounds box;
-                for (int yy = y0; yy <= y1; ++yy)
-                    for (int xx = x0; xx <= x1; ++xx) {
-                        std::size_t k;
-                        if (!index(xx, yy, k)) continue;
-                        L = std::max(L, cells_.gradMax_[k]);
-                        box.merge(cells_.cells_[k]);
-                    }
-                double bound = std::max(b, L > 0.0 ? invW_ / L : INFINITY);
-                if (o_.kind == ConeKind::Relaxed) {
-                    // A point x that falls away from q (∇d(x)·(x−q) > 0) and lies above it:
-                    // d(q) − d(x) = −∫ ∇d·(x−q) < ∫ (∇d(x) − ∇d)·(x−q) ≤ G·|x−q|, G the spread
-                    // of the gradient over the box. So it allows c ≥ 1/G: planes constrain nothing.
-                    const double G = std::hypot(box.gxhi - box.gxlo, box.gyhi - box.gylo);
-                    bound = std::max(bound, G > 0.0 ? invW_ / G : INFINITY);
+    // A cell with the apex at its corner, in the frame where the cell is [0,1]² and the apex at
+    // the origin: d = dk + gu·u + gv·w + Dl·u·w. Along a direction θ at distance r the ratio is
+    // 1 / (−gu cos θ − gv sin θ − r Dl cos θ sin θ) (per texel), so polar boxes bound it tightly
+    // up to the apex, where Cartesian distance bounds vanish.
+    struct ApexCell {
+        Patch local;  // corners in the local frame: (0,0) = apex
+        double sx, sy;  // local axis directions in the grid
+    };
+
+    double refinePolar(const ApexCell& cell, double t0, double t1, double r0, double r1, int depth, double parent,
+                       double parentC, double c, const Apex& a) const {
+        const Patch& p = cell.local;
+        const double c0 = std::cos(t0), c1 = std::cos(t1), s0 = std::sin(t0), s1 = std::sin(t1);
+        double boundC = INFINITY, bound = INFINITY;
+        const bool straddles = t0 <= kQuarterPi && kQuarterPi <= t1;
+        const double nearest = straddles ? std::cos(kQuarterPi) : std::min(std::max(c0, s0), std::max(c1, s1));
+        if (r0 * nearest <= 1.0) {  // some of the box lies in the cell
+            const double gu = p.B(), gv = p.C(), Dl = p.D();
+            const double csLo = std::min(c0 * s0, c1 * s1), csHi = straddles ? 0.5 : std::max(c0 * s0, c1 * s1);
+            const double den = std::max(-gu * c0, -gu * c1) + std::max(-gv * s0, -gv * s1) +
+                               std::max(-Dl * r0 * csLo, -Dl * r1 * csHi);
+            if (den > 0.0) {
+                boundC = bound = invW_ / den;
+                if (relaxed_) {
+                    const double ulo = std::min(1.0, r0 * c1), uhi = std::min(1.0, r1 * c0);
+                    const double wlo = std::min(1.0, r0 * s0), whi = std::min(1.0, r1 * s1);
+                    const double h = kSquareHalfWidth;
+                    const bool fallsAway = maxProduct(gu + Dl * wlo, gu + Dl * whi, ulo - h, uhi + h) +
+                                               maxProduct(gv + Dl * ulo, gv + Dl * uhi, wlo - h, whi + h) >
+                                           0.0;
+                    if (!fallsAway) bound = INFINITY;
                 }
-                ratio = std::min(ratio, bound);
             }
-        return ratio;
+        }
+        boundC = std::max(parentC, boundC);
+        bound = relaxed_ ? std::max(parent, bound) : boundC;
+        if (bound >= c) return c;
+        const double tm = 0.5 * (t0 + t1), rm = 0.5 * (r0 + r1);
+        double sample = INFINITY;
+        const double um = rm * std::cos(tm), wm = rm * std::sin(tm);
+        if (um <= 1.0 && wm <= 1.0 && rm > 0.0) sample = pointRatio(p, um, wm, um, wm, Apex{0.0, 0.0, a.dk, a.i, a.j}, false, false);
+        if (depth >= kMaxDepthPolar || boundC >= (1.0 - kTightness) * sample) return std::min(c, bound);
+        c = refinePolar(cell, t0, tm, r0, rm, depth + 1, bound, boundC, c, a);
+        c = refinePolar(cell, tm, t1, r0, rm, depth + 1, bound, boundC, c, a);
+        c = refinePolar(cell, t0, tm, rm, r1, depth + 1, bound, boundC, c, a);
+        c = refinePolar(cell, tm, t1, rm, r1, depth + 1, bound, boundC, c, a);
+        return c;
+    }
+
+    // Cell (a, b) in storage indices shifted by (sx, sy) grid units: its contribution to c.
+    double cellRatio(int ca, int cb, int sx, int sy, double c, const Apex& a) const {
+        const double ox = ca - cells_.off_ + sx, oy = cb - cells_.off_ + sy;
+        const std::size_t idx = std::size_t(cb) * cells_.cw_ + ca;
+        const double root = boxBound(cells_.cells_[idx], ox, ox + 1, oy, oy + 1, a);
+        if (root >= c) return c;
+        const double rootC = relaxed_ ? boxBound(cells_.cells_[idx], ox, ox + 1, oy, oy + 1, a, false) : root;
+        const bool atApex = (ox == a.px || ox + 1 == a.px) && (oy == a.py || oy + 1 == a.py);
+        if (!atApex) return refineBox(cells_.patches_[idx], ox, oy, 0.0, 1.0, 0.0, 1.0, 0, root, rootC, c, a);
+        // The apex is one of this cell's corners: the local frame puts it at the origin.
+        const double ax = ox == a.px ? 1.0 : -1.0, ay = oy == a.py ? 1.0 : -1.0;
+        const int ix = a.i, jy = a.j, nx = a.i + int(ax), ny = a.j + int(ay);
+        ApexCell cell{{cells_.texel(ix, jy), cells_.texel(nx, jy), cells_.texel(ix, ny), cells_.texel(nx, ny)}, ax, ay};
+        return refinePolar(cell, 0.0, kHalfPi, 0.0, std::sqrt(2.0), 0, root, rootC, c, a);
     }
 
     // Reference: every cell, every needed periodic image.
     double bruteForce(int i, int j) const {
-        const Footprint f = footprint(i, j);
-        double c = std::min(o_.maxRatio, nearRatio(f));
-        for (int ny = -imagesY_; ny <= imagesY_; ++ny)
-            for (int nx = -imagesX_; nx <= imagesX_; ++nx) {
-                const int sx = nx * cells_.W_, sy = ny * cells_.H_;
-                for (int b = 0; b < cells_.ch_; ++b)
-                    for (int a = 0; a < cells_.cw_; ++a) {
-                        if (inNearBlock(a, b, sx, sy, f)) continue;
-                        const double x0 = a - cells_.off_ + sx, y0 = b - cells_.off_ + sy;
-                        c = std::min(c, boxRatio(cells_.cells_[std::size_t(b) * cells_.cw_ + a], x0, x0 + 1, y0, y0 + 1, f));
-                    }
-            }
+        const Apex a = apex(i, j);
+        double c = o_.maxRatio;
+        forEachImage([&](int sx, int sy) {
+            for (int b = 0; b < cells_.ch_; ++b)
+                for (int ca = 0; ca < cells_.cw_; ++ca) c = std::min(c, cellRatio(ca, b, sx, sy, c, a));
+        });
         return c;
     }
 
-    // Fast: the same constraints through a quadtree of cell bounds, nearest nodes first.
+    // The definition by dense sampling (sampleConeDefinition).
+    double sampled(int i, int j, int n) const {
+        const Apex a = apex(i, j);
+        double c = o_.maxRatio;
+        forEachImage([&](int sx, int sy) {
+            for (int b = 0; b < cells_.ch_; ++b)
+                for (int ca = 0; ca < cells_.cw_; ++ca) {
+                    const double ox = ca - cells_.off_ + sx, oy = b - cells_.off_ + sy;
+                    const Patch& p = cells_.patches_[std::size_t(b) * cells_.cw_ + ca];
+                    for (int v = 0; v <= n; ++v)
+                        for (int u = 0; u <= n; ++u) {
+                            const double fu = double(u) / n, fw = double(v) / n;
+                            if (ox + fu == a.px && oy + fw == a.py) continue;  // the apex itself
+                            c = std::min(c, pointRatio(p, fu, fw, ox + fu, oy + fw, a, true));
+                        }
+                }
+        });
+        return c;
+    }
+
+    template <class F>
+    void forEachImage(F&& f) const {
+        for (int ny = -imagesY_; ny <= imagesY_; ++ny)
+            for (int nx = -imagesX_; nx <= imagesX_; ++nx) f(nx * cells_.W_, ny * cells_.H_);
+    }
+
+    // Fast: the same cells through a quadtree of cell bounds, nearest nodes first.
     void buildTree(Progress* progress = nullptr) {
         // Level 0 is the cells themselves (not copied); each level above halves both sides.
         levels_.clear();
@@ -263,8 +335,8 @@ public:
     const std::vector<Bounds>& level(int l) const { return l == 0 ? cells_.cells_ : levels_[std::size_t(l) - 1]; }
 
     double fast(int i, int j) const {
-        const Footprint f = footprint(i, j);
-        double c = std::min(o_.maxRatio, nearRatio(f));
+        const Apex a = apex(i, j);
+        double c = o_.maxRatio;
         struct Node {
             int level, x, y;
             double bound;
@@ -272,42 +344,38 @@ public:
         std::vector<Node> stack;
         stack.reserve(256);
         const int top = int(dims_.size()) - 1;
-        for (int ny = -imagesY_; ny <= imagesY_; ++ny)
-            for (int nx = -imagesX_; nx <= imagesX_; ++nx) {
-                const int sx = nx * cells_.W_, sy = ny * cells_.H_;
-                stack.push_back({top, 0, 0, 0.0});
-                while (!stack.empty()) {
-                    const Node n = stack.back();
-                    stack.pop_back();
-                    if (n.bound >= c) continue;
-                    const int size = 1 << n.level;
-                    if (n.level == 0) {
-                        if (inNearBlock(n.x, n.y, sx, sy, f)) continue;
-                        const double x0 = n.x - cells_.off_ + sx, y0 = n.y - cells_.off_ + sy;
-                        c = std::min(c, boxRatio(cells_.cells_[std::size_t(n.y) * dims_[0].first + n.x], x0, x0 + 1, y0, y0 + 1, f));
-                        continue;
-                    }
-                    // Children, pushed farthest first so the nearest is explored first.
-                    Node kids[4];
-                    int count = 0;
-                    const int cl = n.level - 1;
-                    const auto [cw, ch] = dims_[cl];
-                    for (int dy = 0; dy < 2; ++dy)
-                        for (int dx = 0; dx < 2; ++dx) {
-                            const int kx = n.x * 2 + dx, ky = n.y * 2 + dy;
-                            if (kx >= cw || ky >= ch) continue;
-                            const int ks = size / 2;
-                            const double x0 = double(kx) * ks - cells_.off_ + sx, y0 = double(ky) * ks - cells_.off_ + sy;
-                            const double x1 = std::min(double(kx + 1) * ks, double(cells_.cw_)) - cells_.off_ + sx;
-                            const double y1 = std::min(double(ky + 1) * ks, double(cells_.ch_)) - cells_.off_ + sy;
-                            const double b = boxRatio(level(cl)[std::size_t(ky) * cw + kx], x0, x1, y0, y1, f);
-                            if (b < c) kids[count++] = {cl, kx, ky, b};
-                        }
-                    for (int a = 1; a < count; ++a)  // at most four: insertion sort, largest bound first
-                        for (int b = a; b > 0 && kids[b - 1].bound < kids[b].bound; --b) std::swap(kids[b - 1], kids[b]);
-                    for (int k = 0; k < count; ++k) stack.push_back(kids[k]);
+        forEachImage([&](int sx, int sy) {
+            stack.push_back({top, 0, 0, 0.0});
+            while (!stack.empty()) {
+                const Node n = stack.back();
+                stack.pop_back();
+                if (n.bound >= c) continue;
+                if (n.level == 0) {
+                    c = std::min(c, cellRatio(n.x, n.y, sx, sy, c, a));
+                    continue;
                 }
+                // Children, pushed farthest first so the nearest is explored first.
+                const int size = 1 << n.level;
+                Node kids[4];
+                int count = 0;
+                const int cl = n.level - 1;
+                const auto [cw, ch] = dims_[cl];
+                for (int dy = 0; dy < 2; ++dy)
+                    for (int dx = 0; dx < 2; ++dx) {
+                        const int kx = n.x * 2 + dx, ky = n.y * 2 + dy;
+                        if (kx >= cw || ky >= ch) continue;
+                        const int ks = size / 2;
+                        const double x0 = double(kx) * ks - cells_.off_ + sx, y0 = double(ky) * ks - cells_.off_ + sy;
+                        const double x1 = std::min(double(kx + 1) * ks, double(cells_.cw_)) - cells_.off_ + sx;
+                        const double y1 = std::min(double(ky + 1) * ks, double(cells_.ch_)) - cells_.off_ + sy;
+                        const double b = boxBound(level(cl)[std::size_t(ky) * cw + kx], x0, x1, y0, y1, a);
+                        if (b < c) kids[count++] = {cl, kx, ky, b};
+                    }
+                for (int k = 1; k < count; ++k)  // at most four: insertion sort, largest bound first
+                    for (int m = k; m > 0 && kids[m - 1].bound < kids[m].bound; --m) std::swap(kids[m - 1], kids[m]);
+                for (int k = 0; k < count; ++k) stack.push_back(kids[k]);
             }
+        });
         return c;
     }
 
@@ -315,6 +383,7 @@ private:
     Cells cells_;
     ConeMapOptions o_;
     double invW_;
+    bool relaxed_;
     int imagesX_ = 0, imagesY_ = 0;
     std::vector<std::vector<Bounds>> levels_;
     std::vector<std::pair<int, int>> dims_;
@@ -333,6 +402,17 @@ Image computeConeMapBruteForce(const Image& depth, const ConeMapOptions& o) {
     Image out(depth.width, depth.height, 1);
     for (int j = 0; j < depth.height; ++j)
         for (int i = 0; i < depth.width; ++i) out.at(i, j) = float(solver.bruteForce(i, j));
+    return out;
+}
+
+Image sampleConeDefinition(const Image& depth, const ConeMapOptions& o, int samplesPerCell) {
+    checkInput(depth, o);
+    if (samplesPerCell < 1) throw Error("cone map: at least one sample per cell");
+    ConeSolver solver(depth, o);
+    Image out(depth.width, depth.height, 1);
+    tbb::parallel_for(0, depth.height, [&](int j) {
+        for (int i = 0; i < depth.width; ++i) out.at(i, j) = float(solver.sampled(i, j, samplesPerCell));
+    });
     return out;
 }
 

@@ -1,35 +1,37 @@
 #pragma once
-// Cone maps (ALGORITHMS.md §4): per texel the ratio c = radius / height of an upward-opening cone, with
-// horizontal distances in plane widths (texels / W on both axes) and heights in normalised depth.
+// Cone maps (ALGORITHMS.md §4): per texel the ratio c = radius / height of an upward-opening cone
+// with its apex on the surface at the texel's centre, horizontal distances in plane widths
+// (texels / W on both axes) and heights in normalised depth.
 //
-// The definition used here (both kinds), made safe for the bilinear surface and for a shader
-// that reads the cone map with nearest filtering (GL_NEAREST) at any point:
+// The definitions (definition version 2, "centre cones"):
 //
-// - Texel k's cone must hold for an apex at *every* surface point q of its footprint F_k, the
-//   texel's own square (the points whose nearest texel is k), widened by 1/64 texel for the
-//   GPU's rounding. d_F is the largest depth of the bilinear surface over F_k.
 // - The surface is the bilinear interpolation of texel centres, clamped (or wrapped when
 //   tiling); its cells are the squares between four texel centres, including the border cells
-//   whose corners are clamped.
-// - Near cells, the 4×4 cells around texel k: for a near cell C, with L the largest gradient
-//   norm of the surface (depth per plane width, at cell corners) over the cells of the bounding
-//   box of F_k and C, any q in F_k and x in C satisfy d(q) − d(x) ≤ L·|x − q| (the segment stays
-//   in the box), so C allows c ≤ max(1/L, its distance bound below). For relaxed cones a
-//   point that falls away from q and lies above it also satisfies d(q) − d(x) < G·|x − q|, G
-//   the spread of the gradient over the box (max − min of each component), so C allows
-//   c ≤ max(1/L, 1/G, distance bound): planes and gentle curvature constrain nothing.
-// - Far cells C (all others): for q in F_k and x in C, |x − q| ≥ dist(F_k, C) and
-//   d(q) − d(x) ≤ d_F − min depth of C, so C allows c ≤ dist(F_k, C) / (d_F − min depth of C).
-// - Conservative (Dummer): every cell that rises above d_F constrains.
-// - Relaxed (Policarpo and Oliveira, with the bilinear-exact view of Bán et al.): a ray that
-//   starts on q's vertical axis can leave the solid only where the surface falls away from q
-//   (∇d(x)·(x − q) > 0). A cell constrains only if it rises above d_F *and* may fall away from
-//   some q of F_k, which is tested with interval bounds: the cell's gradient components
-//   (linear over the cell, so bounded by their corner values) times the range of x − q.
-// - c = min(maxRatio, all constraints); flat maps get maxRatio. Because each constraint is a
-//   lower bound of the true ratio for every apex q in F_k, cone steps with either filter never
-//   cross the surface (conservative) or never cross it twice (relaxed). Relaxed ≥ conservative
-//   texel by texel, since relaxed uses a subset of the same constraints.
+//   whose corners are clamped. The apex of texel k is its centre p_k at its own depth d_k (the
+//   bilinear surface passes through texel values at texel centres).
+// - Conservative (Dummer): c_k = inf |x − p_k| / (d_k − d(x)) over every surface point x higher
+//   than the apex (d(x) < d_k). The cone above the apex then holds no surface point: a ray
+//   inside it is outside the solid.
+// - Relaxed (Policarpo and Oliveira, in the bilinear-exact form of Bán et al.): only points that
+//   a ray can leave the solid through constrain. A ray that starts anywhere over texel k's
+//   square S_k (widened by 1/64 texel) moves away from its start q, so it leaves the solid only
+//   where the surface falls away from q (∇d(x)·(x − q) > 0). c_k = inf over points x higher than
+//   the apex that fall away from some q in S_k. A ray inside this cone crosses the surface at
+//   most once (it may enter the solid, never leave it). Relaxed ≥ conservative texel by texel
+//   (a subset of the same points).
+// - Both are capped at maxRatio; flat maps get maxRatio.
+//
+// How they are used (the shader's cone step, ALGORITHMS.md §4): a ray point at depth t over
+// texel k, δ plane widths from the apex's axis, is inside the cone while δ ≤ c_k (d_k − t); it
+// may advance by s = (c_k (d_k − t) − δ) / (ρ + c_k), ρ the ray's horizontal travel per unit
+// depth, and stay inside the cone. So the offset from the axis shrinks the step, not the cone.
+//
+// Computation: the infimum over each cell is bounded from below by branch and bound over
+// sub-boxes of the cell (polar boxes in the four cells around the apex, where the ratio tends
+// to the inverse slope), each box refined until its lower bound is within 1% of the ratio at
+// its centre or it is 1/64 of a cell. The stored value is the smallest of these lower bounds:
+// never wider than the definition, and within about 1% of it (ALGORITHMS.md §4 has the
+// measured widths against a dense sampling of the definitions).
 #include "core/image/Image.hpp"
 #include "core/Progress.hpp"
 
@@ -53,8 +55,14 @@ struct ConeMapOptions {
 // force, bit for bit. Throws Cancelled when `progress` asks.
 Image computeConeMap(const Image& depth, const ConeMapOptions& options, Progress* progress = nullptr);
 
-// The plain reference: every texel against every cell. O(texels × cells).
+// The plain reference: every texel against every cell, the same per-cell bound. O(texels × cells).
 Image computeConeMapBruteForce(const Image& depth, const ConeMapOptions& options);
+
+// The definitions evaluated by dense sampling (n × n points per cell plus the cell corners,
+// apex at the texel centre; relaxed: points falling away from the apex itself, as Bán et al.
+// define it): an estimate of the exact cones from above (a sample can only miss the narrowest
+// point). For measuring how wide the stored cones are; O(texels × cells × n²).
+Image sampleConeDefinition(const Image& depth, const ConeMapOptions& options, int samplesPerCell);
 
 // 64-bit hash of depth values and size (FNV-1a over the float bits), for cache keys.
 std::uint64_t hashDepth(const Image& depth);

@@ -10,7 +10,7 @@
 namespace relievo {
 
 // Version of the cone definition (ConeMap.hpp); cache entries of another version are ignored.
-inline constexpr int coneDefinitionVersion = 1;
+inline constexpr int coneDefinitionVersion = 2;
 
 // An exported cone map: 32-bit float EXR, channels normal.x normal.y cone depth, attributes
 // relievo:cone_kind, relievo:tiling, relievo:source_hash (of the depth it was made from).

@@ -5,8 +5,13 @@
 #include "core/Limits.hpp"
 #include "core/lighting/Probe.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <memory>
 
 namespace relievo {
 
@@ -28,7 +33,6 @@ constexpr double tieTolerance = 1e-11;
 // Direct sums over the pixels (the reference).
 class DirectSums {
 public:
-    static constexpr bool scansEveryCut = true;
     // `forCuts`: the reference's cuts need the tie tolerance (one more pass over the map).
     explicit DirectSums(const Image& p, bool forCuts = false) : p_(p) {
         if (forCuts) tolerance_ = tieTolerance * (*this)(0, 0, p.width, p.height).e;
@@ -54,51 +58,99 @@ private:
     double tolerance_ = 0.0;
 };
 
-// A summed-area table (Crow 1984) of the energy Y·Ω in double precision: every region's energy
-// is four look-ups, which is all the cuts need. The lights' colours and centroids are summed
-// once per final region afterwards (each pixel exactly once), which keeps the table at 8 bytes
-// per pixel instead of 48.
-class TableSums {
+// Big probes are worth both cores; on a probe of a few million pixels the whole cut takes a few
+// milliseconds and the hand-offs between threads (one per round and three more) would be a good
+// part of it when the machine is busy.
+constexpr std::size_t parallelPixels = std::size_t(1) << 22;
+
+template <class Index, class F> void forRange(Index n, Index grain, bool parallel, const F& f) {
+    if (!parallel) return f(Index(0), n);
+    tbb::parallel_for(tbb::blocked_range<Index>(0, n, grain), [&](const tbb::blocked_range<Index>& r) { f(r.begin(), r.end()); });
+}
+
+// Row bands (the fast path's table). The energy e = Y·Ω of every pixel is summed over bands of R
+// whole rows, and those band sums form a summed-area table over (band, column): (H/R + 1) × (W + 1)
+// doubles, 1/R of a per-pixel table. A rectangle whose rows are whole bands is then four
+// look-ups; the rows of a region outside its whole bands (fewer than R above, fewer than R below)
+// are summed directly from the probe. The probe's floats are already in memory; a fresh per-pixel
+// table is not, and first-touching it (268 MB for an 8192 x 4096 probe) cost more than the cut.
+class BandTable {
 public:
-    static constexpr bool scansEveryCut = false;
-    TableSums(const Image& p, Progress* progress) : W_(p.width), H_(p.height), t_(workspace()) {
-        // The table's memory is kept between runs on this thread: first-touching hundreds of MB
-        // (an 8192x4096 probe needs 268 MB) costs more than the cut itself on some machines.
-        const std::size_t need = std::size_t(W_ + 1) * (H_ + 1);
-        if (t_.capacity() > 4 * need) std::vector<double>().swap(t_);  // far too big: give it back
-        t_.clear();
-        t_.reserve(need);
-        t_.resize(std::size_t(W_ + 1), 0.0);
-        for (int y = 0; y < H_; ++y) {
-            if (progress && (y & 63) == 0 && progress->cancelled()) throw Cancelled();
-            const double w = pixelSolidAngle(y, W_, H_);
-            const std::size_t above = t_.size() - std::size_t(W_ + 1);
-            t_.push_back(0.0);
-            double row = 0.0;
-            const float* px = p.pixels.data() + std::size_t(y) * W_ * p.channels;
-            for (int x = 0; x < W_; ++x, px += p.channels) {
-                row += luminance(px[0], px[1], px[2]) * w;
-                t_.push_back(t_[above + x + 1] + row);
+    BandTable(const Image& p, Progress* progress)
+        : p_(p), W_(p.width), H_(p.height), R_(16), bands_(p.height / R_), w_(std::size_t(H_)) {
+        for (int y = 0; y < H_; ++y) w_[std::size_t(y)] = pixelSolidAngle(y, W_, H_);
+        const std::size_t stride = std::size_t(W_) + 1, need = stride * std::size_t(bands_ + 1);
+        // Kept between runs on this thread (a few MB at most); given back when far too big.
+        Workspace& ws = workspace();
+        if (ws.size < need || ws.size > 4 * need) ws.data.reset(new double[need]), ws.size = need;  // no zero fill
+        t_ = ws.data.get();
+        std::fill(t_, t_ + stride, 0.0);
+        std::atomic<bool> stop{false};
+        // Each band: its column sums, then their running sum along the row (in place).
+        const bool parallel = std::size_t(W_) * std::size_t(H_) > parallelPixels;
+        forRange(bands_, 1, parallel, [&](int begin, int end) {
+            for (int b = begin; b != end; ++b) {
+                if (progress && progress->cancelled()) stop = true;
+                if (stop) return;
+                double* c = t_ + std::size_t(b + 1) * stride;
+                std::fill(c, c + stride, 0.0);
+                for (int y = b * R_; y < (b + 1) * R_; ++y) addRow(y, 0, W_, c + 1);
+                double run = 0.0;
+                for (int x = 1; x <= W_; ++x) run += c[x], c[x] = run;
             }
-        }
-    }
-    Sums operator()(int x0, int y0, int x1, int y1) const {
-        Sums s;
-        s.e = at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
-        return s;
+        });
+        if (stop) throw Cancelled();
+        // Then down the bands, a strip of columns per task.
+        forRange(stride, std::size_t(1024), parallel, [&](std::size_t begin, std::size_t end) {
+            for (int b = 1; b <= bands_; ++b) {
+                double* c = t_ + std::size_t(b) * stride;
+                const double* above = c - stride;
+                for (std::size_t x = begin; x != end; ++x) c[x] += above[x];
+            }
+        });
     }
     int width() const { return W_; }
     int height() const { return H_; }
-    double tolerance() const { return tieTolerance * at(W_, H_); }
+    int bandRows() const { return R_; }
+    // acc[i] += e(xa + i, y) for xa ≤ xa + i < xb.
+    void addRow(int y, int xa, int xb, double* acc) const {
+        const double w = w_[std::size_t(y)];
+        const int c = p_.channels;
+        const float* px = p_.pixels.data() + (std::size_t(y) * W_ + xa) * c;
+        for (int i = 0; i < xb - xa; ++i, px += c) acc[i] += luminance(px[0], px[1], px[2]) * w;
+    }
+    double rowSum(int y, int xa, int xb) const {
+        const double w = w_[std::size_t(y)];
+        const int c = p_.channels;
+        const float* px = p_.pixels.data() + (std::size_t(y) * W_ + xa) * c;
+        double s = 0.0;
+        for (int i = 0; i < xb - xa; ++i, px += c) s += luminance(px[0], px[1], px[2]) * w;
+        return s;
+    }
+    // Energy of the columns [xa, xb) over the whole bands [ba, bb).
+    double bands(int ba, int bb, int xa, int xb) const { return at(bb, xb) - at(ba, xb) - at(bb, xa) + at(ba, xa); }
+    // The whole bands inside rows [y0, y1): [first, last), empty when first ≥ last.
+    std::pair<int, int> wholeBands(int y0, int y1) const { return {(y0 + R_ - 1) / R_, y1 / R_}; }
+    double at(int b, int x) const { return t_[std::size_t(b) * (std::size_t(W_) + 1) + std::size_t(x)]; }
+    double total() const {
+        double s = at(bands_, W_);
+        for (int y = bands_ * R_; y < H_; ++y) s += rowSum(y, 0, W_);
+        return s;
+    }
 
 private:
-    double at(int x, int y) const { return t_[std::size_t(y) * (W_ + 1) + x]; }
-    static std::vector<double>& workspace() {
-        thread_local std::vector<double> storage;
+    struct Workspace {
+        std::unique_ptr<double[]> data;
+        std::size_t size = 0;
+    };
+    static Workspace& workspace() {
+        thread_local Workspace storage;
         return storage;
     }
-    int W_, H_;
-    std::vector<double>& t_;
+    const Image& p_;
+    int W_, H_, R_, bands_;
+    std::vector<double> w_;  // solid angle per row
+    double* t_ = nullptr;
 };
 
 bool canSplit(const CutRegion& r) { return r.width() > 1 || r.height() > 1; }
@@ -119,29 +171,9 @@ template <class S> std::pair<CutRegion, CutRegion> split(const CutRegion& r, con
     // The cut k lies between index k-1 and k. The chosen cut is the lowest k whose
     // |E_left − E_right| is within `tol` of the minimum (ties take the lower index).
     int best = lo + 1;
-    if (S::scansEveryCut) {
-        double m = INFINITY;
-        for (int k = lo + 1; k < hi; ++k) m = std::min(m, diffAt(k));
-        while (best < hi - 1 && diffAt(best) > m + tol) ++best;
-    } else {
-        // E_left(k) does not decrease with k, so |E_left − E_right| falls until E_left reaches half
-        // and rises after: the minimum is at a-1 or a (a = the first k with 2·E_left ≥ total). The
-        // lowest k within tol of it is the first k with 2·E_left(k) ≥ total − m − tol (a plateau of
-        // zero-energy lines before a-1 holds equal cuts, and the lowest of them wins).
-        auto firstAtLeast = [&](double target) {  // the first k in [lo+1, hi-1] with 2·E_left(k) ≥ target, else hi-1
-            int a = lo + 1, b = hi - 1;
-            while (a < b) {
-                const int mid = (a + b) / 2;
-                if (leftEnergy(mid) * 2.0 < target) a = mid + 1;
-                else b = mid;
-            }
-            return a;
-        };
-        const int a = firstAtLeast(total);
-        double m = diffAt(a);
-        if (a > lo + 1) m = std::min(m, diffAt(a - 1));
-        best = firstAtLeast(total - m - tol);
-    }
+    double m = INFINITY;
+    for (int k = lo + 1; k < hi; ++k) m = std::min(m, diffAt(k));
+    while (best < hi - 1 && diffAt(best) > m + tol) ++best;
     CutRegion first = r, second = r;
     if (alongX) first.x1 = second.x0 = best;
     else first.y1 = second.y0 = best;
@@ -168,14 +200,43 @@ template <class S> void splitAt(std::vector<CutRegion>& regions, int i, const S&
     regions.insert(regions.begin() + i + 1, b);
 }
 
-template <class S> MedianCutResult cut(const Image& probe, int count, const S& sums, Progress* progress) {
+void checkArguments(const Image& probe, int count) {
+    if (probe.channels < 3) throw Error("median cut: the probe needs RGB");
     if (probe.width != 2 * probe.height || probe.height < 1) throw Error("median cut: the probe must be 2H x H");
     if (count < 1 || count > limits::maxMedianCutLights) throw Error("median cut: the light count must be between 1 and " + std::to_string(limits::maxMedianCutLights));
     if (std::size_t(count) > std::size_t(probe.width) * probe.height)
         throw Error("median cut: " + std::to_string(count) + " lights need a probe of at least as many pixels");
-    std::vector<CutRegion> regions{{0, 0, probe.width, probe.height}};
+}
+
+int roundsFor(int count) {
     int rounds = 0;
     while ((2 << rounds) <= count) ++rounds;  // floor(log2 n)
+    return rounds;
+}
+
+// One light per final region: its sums taken directly over its pixels (each pixel once).
+LightSet lightsOf(const Image& probe, const std::vector<CutRegion>& regions, bool parallel) {
+    LightSet lights;
+    lights.sampler = "median-cut";
+    lights.lights.resize(regions.size());
+    const DirectSums direct(probe);
+    auto one = [&](std::size_t i) {
+        const CutRegion& r = regions[i];
+        const Sums s = direct(r.x0, r.y0, r.x1, r.y1);
+        double cx = 0.5 * (r.x0 + r.x1), cy = 0.5 * (r.y0 + r.y1);
+        if (s.e > 0.0) cx = s.ex / s.e, cy = s.ey / s.e;
+        lights.lights[i] = {probeDirection(cx, cy, probe.width, probe.height), {s.r, s.g, s.b}};
+    };
+    forRange(regions.size(), std::size_t(1), parallel, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i != end; ++i) one(i);
+    });
+    return lights;
+}
+
+template <class S> MedianCutResult cut(const Image& probe, int count, const S& sums, Progress* progress) {
+    checkArguments(probe, count);
+    std::vector<CutRegion> regions{{0, 0, probe.width, probe.height}};
+    const int rounds = roundsFor(count);
     for (int round = 0; round < rounds; ++round) {
         step(progress, 0.2 + 0.6 * round / std::max(1, rounds));
         std::vector<CutRegion> next;
@@ -206,14 +267,195 @@ template <class S> MedianCutResult cut(const Image& probe, int count, const S& s
     }
     MedianCutResult out;
     out.regions = regions;
-    out.lights.sampler = "median-cut";
-    const DirectSums direct(probe);  // every pixel once: the regions partition the map
-    for (const CutRegion& r : regions) {
-        const Sums s = direct(r.x0, r.y0, r.x1, r.y1);
-        double cx = 0.5 * (r.x0 + r.x1), cy = 0.5 * (r.y0 + r.y1);
-        if (s.e > 0.0) cx = s.ex / s.e, cy = s.ey / s.e;
-        out.lights.lights.push_back({probeDirection(cx, cy, probe.width, probe.height), {s.r, s.g, s.b}});
+    out.lights = lightsOf(probe, regions, false);
+    step(progress, 1.0);
+    return out;
+}
+
+// ---- The fast path: the same rules over the band table, each region carrying its energy. ----
+
+struct Halves {
+    CutRegion first, second;
+    double firstEnergy = 0.0, secondEnergy = 0.0;
+};
+
+// Scratch rows of one thread (a region's marginal: at most W + 1 values).
+std::vector<double>& scratch(int n) {
+    thread_local std::vector<double> s;
+    if (s.size() < std::size_t(n)) s.resize(std::size_t(n));
+    return s;
+}
+
+bool splitsAlongX(const CutRegion& r, int height) {
+    const double latitudeCos = std::sin(M_PI * 0.5 * (r.y0 + r.y1) / height);  // cos(latitude) = sin θ
+    bool alongX = r.width() * latitudeCos >= r.height();
+    if (r.width() < 2) alongX = false;
+    if (r.height() < 2) alongX = true;
+    return alongX;
+}
+
+// Across the columns: E_left(k) for every k of the region, from the whole bands' look-ups plus
+// the rows outside them summed per column; then the lowest k within tol of the most even cut.
+Halves splitX(const CutRegion& r, const BandTable& t, double tol) {
+    const int w = r.width();
+    std::vector<double>& s = scratch(w + 1);
+    double* left = s.data();  // left[i] = E of the columns [x0, x0 + i)
+    std::fill(left, left + w + 1, 0.0);
+    const auto [ba, bb] = t.wholeBands(r.y0, r.y1);
+    const bool whole = ba < bb;
+    const int above = whole ? ba * t.bandRows() : r.y1, below = whole ? bb * t.bandRows() : r.y1;
+    for (int y = r.y0; y < above; ++y) t.addRow(y, r.x0, r.x1, left + 1);
+    for (int y = below; y < r.y1; ++y) t.addRow(y, r.x0, r.x1, left + 1);
+    double run = 0.0;
+    const double base = whole ? t.at(bb, r.x0) - t.at(ba, r.x0) : 0.0;
+    for (int i = 1; i <= w; ++i) {
+        run += left[i];
+        left[i] = whole ? run + ((t.at(bb, r.x0 + i) - t.at(ba, r.x0 + i)) - base) : run;
     }
+    const double total = left[w];
+    auto diffAt = [&](int i) { return std::fabs(left[i] - (total - left[i])); };
+    double m = INFINITY;
+    for (int i = 1; i < w; ++i) m = std::min(m, diffAt(i));
+    int best = 1;
+    while (best < w - 1 && diffAt(best) > m + tol) ++best;
+    Halves h{r, r, left[best], total - left[best]};
+    h.first.x1 = h.second.x0 = r.x0 + best;
+    return h;
+}
+
+// Across the rows: E_top at the region's row boundaries outside whole bands and at the band
+// boundaries (look-ups); a band's rows are summed only where the cut can lie in it. E_top(k) does
+// not decrease with k, so |E_top − E_bottom| falls until E_top reaches half and rises after.
+Halves splitY(const CutRegion& r, const BandTable& t, double tol) {
+    const int R = t.bandRows();
+    const auto [ba, bb] = t.wholeBands(r.y0, r.y1);
+    const bool whole = ba < bb;
+    // Boundaries pos[j] with E_top(pos[j]) = cum[j]; consecutive ones are one row apart or one band.
+    thread_local std::vector<int> pos;
+    thread_local std::vector<double> cum;
+    pos.assign(1, r.y0);
+    cum.assign(1, 0.0);
+    auto row = [&](int y) { pos.push_back(y + 1), cum.push_back(cum.back() + t.rowSum(y, r.x0, r.x1)); };
+    if (!whole) {
+        for (int y = r.y0; y < r.y1; ++y) row(y);
+    } else {
+        for (int y = r.y0; y < ba * R; ++y) row(y);
+        for (int b = ba; b < bb; ++b) pos.push_back((b + 1) * R), cum.push_back(cum.back() + t.bands(b, b + 1, r.x0, r.x1));
+        for (int y = bb * R; y < r.y1; ++y) row(y);
+    }
+    const double total = cum.back();
+    const int lo = r.y0, hi = r.y1;
+    // The rows of the band that ends at pos[j], summed directly once: rows[i] = E_top(pos[j-1] + i).
+    thread_local std::vector<double> rows;
+    std::size_t expanded = 0;
+    auto expand = [&](std::size_t j) {
+        if (expanded == j) return;
+        rows.assign(1, cum[j - 1]);
+        for (int y = pos[j - 1]; y < pos[j] - 1; ++y) rows.push_back(rows.back() + t.rowSum(y, r.x0, r.x1));
+        expanded = j;
+    };
+    auto energyAt = [&](int k) {
+        const std::size_t j = std::size_t(std::upper_bound(pos.begin(), pos.end(), k) - pos.begin());  // pos[j-1] ≤ k < pos[j]
+        if (pos[j - 1] == k) return cum[j - 1];
+        expand(j);
+        return rows[std::size_t(k - pos[j - 1])];
+    };
+    // The first k in [lo+1, hi-1] with 2·E_top(k) ≥ target, else hi-1.
+    auto firstAtLeast = [&](double target) {
+        std::size_t j = 1;
+        while (j < pos.size() && cum[j] * 2.0 < target) ++j;
+        if (j == pos.size()) return hi - 1;
+        int k = pos[j];
+        if (pos[j] - pos[j - 1] > 1) {
+            expand(j);
+            for (std::size_t i = 1; i < rows.size(); ++i)
+                if (rows[i] * 2.0 >= target) {
+                    k = pos[j - 1] + int(i);
+                    break;
+                }
+        }
+        return std::clamp(k, lo + 1, hi - 1);
+    };
+    auto diffAt = [&](int k) {
+        const double e = energyAt(k);
+        return std::fabs(e - (total - e));
+    };
+    const int a = firstAtLeast(total);
+    double m = diffAt(a);
+    if (a > lo + 1) m = std::min(m, diffAt(a - 1));
+    const int best = firstAtLeast(total - m - tol);
+    const double e = energyAt(best);
+    Halves h{r, r, e, total - e};
+    h.first.y1 = h.second.y0 = best;
+    return h;
+}
+
+Halves splitFast(const CutRegion& r, const BandTable& t, double tol) {
+    return splitsAlongX(r, t.height()) ? splitX(r, t, tol) : splitY(r, t, tol);
+}
+
+// Index of the most energetic region that can split (ties within tol: the first), or -1.
+int mostEnergetic(const std::vector<CutRegion>& regions, const std::vector<double>& energies, double tol) {
+    double bestE = -INFINITY;
+    for (std::size_t i = 0; i < regions.size(); ++i)
+        if (canSplit(regions[i])) bestE = std::max(bestE, energies[i]);
+    if (bestE == -INFINITY) return -1;
+    for (std::size_t i = 0; i < regions.size(); ++i)
+        if (canSplit(regions[i]) && energies[i] >= bestE - tol) return int(i);
+    return -1;
+}
+
+void splitAt(std::vector<CutRegion>& regions, std::vector<double>& energies, int i, const BandTable& t, double tol) {
+    const Halves h = splitFast(regions[std::size_t(i)], t, tol);
+    regions[std::size_t(i)] = h.first, energies[std::size_t(i)] = h.firstEnergy;
+    regions.insert(regions.begin() + i + 1, h.second);
+    energies.insert(energies.begin() + i + 1, h.secondEnergy);
+}
+
+MedianCutResult cutFast(const Image& probe, int count, Progress* progress) {
+    const BandTable t(probe, progress);
+    const double whole = t.total(), tol = tieTolerance * whole;
+    const bool parallel = std::size_t(probe.width) * std::size_t(probe.height) > parallelPixels;
+    std::vector<CutRegion> regions{{0, 0, probe.width, probe.height}};
+    std::vector<double> energies{whole};
+    const int rounds = roundsFor(count);
+    for (int round = 0; round < rounds; ++round) {
+        step(progress, 0.2 + 0.6 * round / std::max(1, rounds));
+        // Every region that can split does, in parallel: its halves go where the serial order puts them.
+        std::vector<std::size_t> at(regions.size() + 1, 0);
+        for (std::size_t i = 0; i < regions.size(); ++i) at[i + 1] = at[i] + (canSplit(regions[i]) ? 2 : 1);
+        std::vector<CutRegion> next(at.back());
+        std::vector<double> nextEnergies(at.back());
+        forRange(regions.size(), std::size_t(1), parallel, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i != end; ++i) {
+                if (!canSplit(regions[i])) {
+                    next[at[i]] = regions[i], nextEnergies[at[i]] = energies[i];
+                    continue;
+                }
+                const Halves h = splitFast(regions[i], t, tol);
+                next[at[i]] = h.first, nextEnergies[at[i]] = h.firstEnergy;
+                next[at[i] + 1] = h.second, nextEnergies[at[i] + 1] = h.secondEnergy;
+            }
+        });
+        // A one-pixel region could not split: the most energetic region that can, splits instead.
+        const std::size_t blocked = 2 * regions.size() - next.size();
+        for (std::size_t i = 0; i < blocked; ++i) {
+            const int j = mostEnergetic(next, nextEnergies, tol);
+            if (j < 0) break;
+            splitAt(next, nextEnergies, j, t, tol);
+        }
+        regions = std::move(next);
+        energies = std::move(nextEnergies);
+    }
+    while (int(regions.size()) < count) {
+        const int j = mostEnergetic(regions, energies, tol);
+        if (j < 0) break;
+        splitAt(regions, energies, j, t, tol);
+    }
+    if (progress && progress->cancelled()) throw Cancelled();
+    MedianCutResult out;
+    out.regions = std::move(regions);
+    out.lights = lightsOf(probe, out.regions, parallel);
     step(progress, 1.0);
     return out;
 }
@@ -221,10 +463,9 @@ template <class S> MedianCutResult cut(const Image& probe, int count, const S& s
 }  // namespace
 
 MedianCutResult medianCut(const Image& probe, int count, Progress* progress) {
-    if (probe.channels < 3) throw Error("median cut: the probe needs RGB");
+    checkArguments(probe, count);
     step(progress, 0.0);
-    TableSums sums(probe, progress);
-    return cut(probe, count, sums, progress);
+    return cutFast(probe, count, progress);
 }
 
 MedianCutResult medianCutReference(const Image& probe, int count) {

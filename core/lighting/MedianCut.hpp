@@ -28,8 +28,10 @@ struct MedianCutResult {
     std::vector<CutRegion> regions;  // one per light, in the same order
 };
 
-// Fast: a summed-area table of the energy (double precision), four look-ups per region; the
-// lights' colours and centroids are then summed once over each final region.
+// Fast: a summed-area table of the energy over bands of 16 rows (double precision, 1/16 of a
+// per-pixel table) plus direct sums of the rows outside a region's whole bands; the lights'
+// colours and centroids are then summed once over each final region. Reports exactly 0 as it
+// starts and 1 when the lights are summed (relievo-cli lights times the cut between the two).
 MedianCutResult medianCut(const Image& probe, int count, Progress* progress = nullptr);
 // Plain reference: sums every pixel of a region directly. Same rules, same result.
 MedianCutResult medianCutReference(const Image& probe, int count);

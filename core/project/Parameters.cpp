@@ -91,6 +91,15 @@ const EnumTable& lightingTable() {
     return table;
 }
 
+const EnumTable& shadowMethodTable() {
+    static constexpr EnumChoice choices[] = {
+        {int(ShadowMethod::March), "march", "Ray-marched shadows"},
+        {int(ShadowMethod::Horizon), "horizon", "Horizon-map shadows (fast)"},
+    };
+    static const EnumTable table{choices, ""};
+    return table;
+}
+
 const EnumTable& placementTable() {
     static constexpr EnumChoice choices[] = {
         {1, "floor", "Floor (normal to the zenith)"},
@@ -322,6 +331,11 @@ std::vector<Parameter> makeTable() {
              -16.0, 16.0, 0.25, 2, ev),
         enumeration(P::ToneMap, "display.tonemap", "Tone curve", toneMapTable(), view, RELIEVO_NUMBER(render.toneMap)),
         colour(P::Background, "display.background", "Background", view, RELIEVO_COLOUR(render.background)),
+
+        enumeration(P::ShadowMethod, "lighting.shadow_method", "Shadows of the lights", shadowMethodTable(), view,
+                    RELIEVO_NUMBER(render.shadowMethod)),
+        real(P::LightCutoff, "lighting.light_cutoff", "Light cutoff", 0.0, 1.0, U::LightCutoff, view,
+             RELIEVO_NUMBER(render.lightCutoff), 0.0, 1.0, 0.01, 3),
     };
     return t;
 }

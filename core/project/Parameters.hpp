@@ -83,6 +83,7 @@ enum class UndoId : int {
     StepsLinearGrazing,
     TriangleSize,
     AdaptiveError,
+    LightCutoff,
     Zoom = 1000,   // wheel notches in the viewport
     LightWheel,    // wheel notches in light mode
 };
@@ -106,6 +107,7 @@ const EnumTable& methodTable();
 const EnumTable& toneMapTable();
 const EnumTable& displayTable();
 const EnumTable& lightingTable();
+const EnumTable& shadowMethodTable();  // march, horizon
 const EnumTable& placementTable();  // over RenderSettings::probeOnFloor: floor = 1, wall = 0
 
 std::string_view toneMapName(ToneMap t);
@@ -136,6 +138,8 @@ enum class Param : std::uint8_t {
     LightAzimuth, LightElevation, LightIsPoint, LightDistance, LightColor, Ambient, Specular, Shininess,
     // display
     Exposure, ToneMap, Background,
+    // many-light shadows (issue 13)
+    ShadowMethod, LightCutoff,
     Count
 };
 inline constexpr int parameterCount = int(Param::Count);

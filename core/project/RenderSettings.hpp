@@ -39,6 +39,11 @@ struct Material {
 
 enum class ToneMap { Clamp, Reinhard, Aces };
 
+// How a light set's self-shadows are found (ALGORITHMS.md §11): a ray marched through the
+// relief per light (the method's own search), or one horizon-map lookup per pixel shared by all
+// lights (needs the horizon map; the renderer marches until it has one).
+enum class ShadowMethod { March, Horizon };
+
 // How the relief is lit: the single point/distant light, a light set sampled from an HDR probe
 // (all lights in one pass, each with its relief self-shadow), or the probe's SH9 irradiance
 // (fast, unshadowed).
@@ -74,6 +79,10 @@ struct RenderSettings {
     bool tiling = false;
     bool shadows = true;
     double shadowEpsilon = -1.0;  // < 0: shadowEpsilon(method, steps)
+    ShadowMethod shadowMethod = ShadowMethod::March;
+    // Light sets: lights whose luminance is below this fraction of the set's brightest light are
+    // dropped (0 = keep all). A sky with a sun loses its faint lights and their shadow rays.
+    double lightCutoff = 0.0;
     OrbitCamera camera;
     Light light;
     Material material;

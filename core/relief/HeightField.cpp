@@ -61,6 +61,35 @@ double smallestRoot(double c2, double c1, double c0, double lo, double hi) {
 
 }  // namespace
 
+bool HeightField::cellHit(const ReliefRay& ray, double t0, double& tHit, double& tExit) const {
+    const double X0 = ray.u0 * w_ - 0.5, Y0 = ray.v0 * h_ - 0.5;
+    const double dX = ray.du * w_, dY = ray.dv * h_;
+    const double X = X0 + t0 * dX, Y = Y0 + t0 * dY;
+    // The cell ahead: on a cell border, the one the ray moves into.
+    const int ix = dX < 0 ? int(std::ceil(X)) - 1 : int(std::floor(X));
+    const int iy = dY < 0 ? int(std::ceil(Y)) - 1 : int(std::floor(Y));
+    double txe = std::numeric_limits<double>::infinity(), tye = txe;
+    if (dX != 0.0) txe = ((dX > 0 ? ix + 1 : ix) - X0) / dX;
+    if (dY != 0.0) tye = ((dY > 0 ? iy + 1 : iy) - Y0) / dY;
+    tExit = std::max(t0, std::min({txe, tye, 1.0}));
+    const double A = texel(ix, iy), B = texel(ix + 1, iy) - A, C = texel(ix, iy + 1) - A;
+    const double D = A - texel(ix + 1, iy) - texel(ix, iy + 1) + texel(ix + 1, iy + 1);
+    const double ax = X0 - ix, ay = Y0 - iy;
+    const double c0 = A + B * ax + C * ay + D * ax * ay;
+    const double c1 = B * dX + C * dY + D * (ax * dY + dX * ay) - 1.0;
+    const double c2 = D * dX * dY;
+    if (c0 + t0 * (c1 + t0 * c2) <= 0.0) {
+        tHit = t0;
+        return true;
+    }
+    const double r = smallestRoot(c2, c1, c0, t0, tExit);
+    if (std::isfinite(r)) {
+        tHit = r;
+        return true;
+    }
+    return false;
+}
+
 RayHit HeightField::firstHit(const ReliefRay& ray) const {
     const double X0 = ray.u0 * w_ - 0.5, Y0 = ray.v0 * h_ - 0.5;
     const double dX = ray.du * w_, dY = ray.dv * h_;

@@ -41,6 +41,11 @@ public:
     // (depth <= 1). Traverses texel cells along the ray and solves the quadratic in each.
     RayHit firstHit(const ReliefRay& ray) const;
 
+    // The exact test in one cell: the cell (between four texel centres) the ray is over at t0,
+    // entered forward; true with the first intersection in [t0, tExit] as tHit, else false with
+    // tExit where the ray leaves the cell (or 1). The cone loop's final steps (ALGORITHMS.md §4).
+    bool cellHit(const ReliefRay& ray, double t0, double& tHit, double& tExit) const;
+
     // Depth-minus-ray function f(t) = depth(p(t)) - t; f <= 0 means inside the solid.
     double f(const ReliefRay& ray, double t) const { return sample(ray.u0 + t * ray.du, ray.v0 + t * ray.dv) - t; }
 

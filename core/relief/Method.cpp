@@ -17,6 +17,7 @@ constexpr Entry names[] = {
     {Method::Relief, "relief"},            {Method::Interval, "interval"},
     {Method::Cone, "cone"},                {Method::ConeSecant, "cone-secant"},
     {Method::ConeConservative, "cone-conservative"},
+    {Method::MaxMip, "maxmip"},
 };
 }  // namespace
 
@@ -56,7 +57,7 @@ bool methodUses(Method m, StepKind k) {
 
 bool methodSearches(Method m) {
     return m == Method::Linear || m == Method::Binary || m == Method::Relief || m == Method::Interval ||
-           methodUsesConeMap(m);
+           methodUsesConeMap(m) || m == Method::MaxMip;
 }
 
 bool methodUsesConeMap(Method m) { return m == Method::Cone || m == Method::ConeSecant || m == Method::ConeConservative; }
@@ -75,6 +76,9 @@ double methodResolution(Method m, const StepCounts& s) {
     case Method::Cone:
     case Method::ConeConservative: return std::ldexp(1.0 / s.linear, -s.binary);
     case Method::ConeSecant: return 1.0 / s.linear;
+    // Exact: the hit is a root of the cell's quadratic, solved in float on the GPU; the rounding
+    // of t there stays well below 2^-16 (a thousandth of a texel at the depth scales in use).
+    case Method::MaxMip: return std::ldexp(1.0, -16);
     default: return 0.0;
     }
 }

@@ -22,12 +22,13 @@ enum class Method {
     Cone,              // relaxed cone stepping + binary refinement in the last bracket
     ConeSecant,        // relaxed cone stepping + secant refinement
     ConeConservative,  // conservative cone stepping + binary refinement
+    MaxMip,            // exact trace down a minimum-depth pyramid (MaxMip.hpp)
 };
 
-inline constexpr std::array<Method, 13> allMethods = {
+inline constexpr std::array<Method, 14> allMethods = {
     Method::Texture,  Method::Normal,   Method::Parallax, Method::ParallaxLimited, Method::ParallaxSlope,
     Method::ParallaxIterative, Method::Linear, Method::Binary, Method::Relief, Method::Interval,
-    Method::Cone,     Method::ConeSecant, Method::ConeConservative};
+    Method::Cone,     Method::ConeSecant, Method::ConeConservative, Method::MaxMip};
 
 std::string_view methodName(Method m);
 std::optional<Method> parseMethod(std::string_view name);

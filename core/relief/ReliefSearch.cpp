@@ -46,30 +46,55 @@ double ReliefSearch::secant(const ReliefRay& ray, double ta, double tb, int step
 
 void ReliefSearch::coneSteps(const ReliefRay& r, const StepCounts& steps, double& tAbove, double& tInside,
                              ConeTrace* trace) const {
+    coneStepsFor(r, steps, conesRelaxed_, tAbove, tInside, trace);
+}
+
+void ReliefSearch::coneStepsFor(const ReliefRay& r, const StepCounts& steps, bool relaxed, double& tAbove,
+                                double& tInside, ConeTrace* trace) const {
     // Horizontal travel per unit depth, in plane widths (the cone ratio's units).
-    const double rho = std::hypot(r.du, r.dv * field_.aspect());
-    double t = 0.0, prev = 0.0;
-    bool inside = false;
+    const double aspect = field_.aspect();
+    const double rho = std::hypot(r.du, r.dv * aspect);
+    const int W = field_.width(), H = field_.height();
+    // A cone step shorter than a 1/8 texel of travel (or 1/1024 of the depth) gives way to the
+    // exact test of the cell under the ray.
+    const double minStep = std::min(rho > 0.0 ? 0.125 / (W * rho) : 1e30, 1.0 / 1024.0);
+    double t = 0.0;
+    tAbove = 0.0;
+    tInside = 1.0;
     for (int i = 0; i < steps.cone; ++i) {
-        const double h = field_.f(r, t);
-        if (h <= 0.0) {
-            inside = true;
-            break;
+        const double u = r.u0 + t * r.du, v = r.v0 + t * r.dv;
+        // The texel the ray is over, its centre, and the ray's distance from the apex's axis.
+        const int ti = int(std::floor(u * W)), tk = int(std::floor(v * H));
+        const int ci = field_.tiling() ? ti : std::clamp(ti, 0, W - 1), ck = field_.tiling() ? tk : std::clamp(tk, 0, H - 1);
+        const double delta = std::hypot(u - (ci + 0.5) / W, (v - (ck + 0.5) / H) * aspect);
+        const double dk = field_.texel(ci, ck), c = cones_ ? cones_->texel(ci, ck) : 0.0;
+        const double s = rho + c > 0.0 ? (c * (dk - t) - delta) / (rho + c) : -1.0;
+        if (s >= minStep) {
+            const double next = std::min(t + s, 1.0);
+            if (trace) trace->positions.push_back(next), trace->probes.push_back(false);
+            // Conservative steps never enter the solid; relaxed ones may, once.
+            if ((relaxed || next >= 1.0) && field_.f(r, next) <= 0.0) {
+                tAbove = t;
+                tInside = next;
+                if (trace) trace->landedInside = true, trace->bracketStart = t, trace->bracketEnd = next;
+                return;
+            }
+            t = next;
+            continue;
         }
-        const double c = cones_ ? cones_->nearest(r.u0 + t * r.du, r.v0 + t * r.dv) : 0.0;
-        const double dt = rho + c > 0.0 ? c * h / (rho + c) : h;
-        prev = t;
-        t = std::min(t + dt, 1.0);
-        if (trace) trace->positions.push_back(t);
+        // Close to the surface (or to a texel's corner): the exact intersection with the cell
+        // under the ray, up to where it leaves the cell.
+        double tHit, tExit;
+        if (field_.cellHit(r, t, tHit, tExit)) {
+            tAbove = tInside = tHit;
+            if (trace) trace->exact = true, trace->landedInside = true, trace->bracketStart = trace->bracketEnd = tHit;
+            if (trace) trace->positions.push_back(tHit), trace->probes.push_back(true);
+            return;
+        }
+        if (trace) trace->positions.push_back(tExit), trace->probes.push_back(true);
+        t = tExit;
     }
-    if (!inside) inside = field_.f(r, t) <= 0.0;
-    if (inside) {
-        tAbove = prev;
-        tInside = t;
-        if (trace) trace->landedInside = true, trace->bracketStart = prev, trace->bracketEnd = t;
-        return;
-    }
-    // Fallback: the cone steps ended above the surface; linear steps on to the end of the volume.
+    // The steps ran out above the surface: linear steps on to the end of the volume.
     if (trace) trace->fellBack = true;
     const double dt = (1.0 - t) / steps.linear;
     tAbove = t;
@@ -160,11 +185,16 @@ SearchResult ReliefSearch::run(Method method, const ViewRay& view, const StepCou
     case Method::ConeSecant:
     case Method::ConeConservative: {
         double a, b;
-        coneSteps(r, steps, a, b);
-        if (b <= 0.0) t = 0.0;
+        coneStepsFor(r, steps, methodNeedsRelaxedCones(method), a, b, nullptr);
+        if (b <= 0.0 || a == b) t = b;  // an exact hit (or the top)
         else t = method == Method::ConeSecant ? secant(r, a, b, steps.secant) : binary(r, a, b, steps.binary);
         break;
     }
+    case Method::MaxMip:
+        // The shader's trace (maxmip.glsl), with its iteration bound; exact, so its answer is
+        // HeightField::firstHit's.
+        t = maxmip_ ? traceMaxMip(field_, *maxmip_, r).hit.t : field_.firstHit(r).t;
+        break;
     }
     return {t, r.u0 + t * r.du, r.v0 + t * r.dv};
 }

@@ -50,3 +50,12 @@ set_target_properties(tst_probe_pipeline PROPERTIES AUTOMOC ON)
 # The rough maps of our own making for the benchmarks (issue 13).
 relievo_add_test(tst_roughmaps SOURCES tst_roughmaps.cpp LIBS relievo_core)
 set_target_properties(tst_roughmaps PROPERTIES AUTOMOC ON)
+# Horizon maps: analytic slopes, fast = brute force, tiling, shadows vs ray casts, cache (issue 13).
+relievo_add_test(tst_horizonmap SOURCES tst_horizonmap.cpp LIBS relievo_core)
+set_target_properties(tst_horizonmap PROPERTIES AUTOMOC ON)
+# Method maxmip: the minimum-depth pyramid and its exact trace against HeightField::firstHit (issue 13).
+relievo_add_test(tst_maxmip SOURCES tst_maxmip.cpp LIBS relievo_core)
+set_target_properties(tst_maxmip PROPERTIES AUTOMOC ON)
+# The many-light shadow settings in project files (issue 13).
+relievo_add_test(tst_shadow_settings SOURCES tst_shadow_settings.cpp LIBS relievo_core nlohmann_json::nlohmann_json)
+set_target_properties(tst_shadow_settings PROPERTIES AUTOMOC ON)

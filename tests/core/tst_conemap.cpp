@@ -3,7 +3,9 @@
 // cancellation and the cache.
 #include "core/cones/ConeMap.hpp"
 #include "core/cones/ConeMapFile.hpp"
+#include "core/relief/DemoScene.hpp"
 #include "core/relief/HeightField.hpp"
+#include "core/relief/RoughMaps.hpp"
 #include "core/relief/ReliefSearch.hpp"
 
 #include <QtTest>
@@ -125,26 +127,65 @@ private slots:
         for (float c : computeConeMap(flat, o).pixels) QCOMPARE(c, 0.75f);
     }
 
-    // One high texel on a floor: the conservative cone four texels away along x is the
-    // distance from the footprint (the texel's square widened by 1/64: x in [i-h, i+h]) to the
-    // nearest cell touching the peak (x in [p-1, p]), 3 - h texels = (3 - h)/W plane widths,
-    // over the height difference 1.
+    // One high texel (depth 0) on a floor (depth 1): the conservative cone four texels away
+    // along x has its narrowest direction toward the peak itself: the bump around the peak is
+    // h = (1 − |a|)(1 − |b|) high at offset (a, b), seen from (4 − a, b) texels away, and
+    // (4 − a)/(1 − a) grows with a; so c = 4/W. The stored value is a lower bound within 1%.
     void analyticConservativeRatio() {
         const int W = 15, p = 10, row = 7;
-        const double h = 0.5 + 1.0 / 64.0;
         Image depth(W, W, 1, 1.0f);
         depth.at(p, row) = 0.0f;
         ConeMapOptions o;
         o.kind = ConeKind::Conservative;
         const Image c = computeConeMap(depth, o);
-        QCOMPARE(c.at(p - 4, row), float((3.0 - h) / W));
-        // A corner texel: the gap to the peak's nearest cell is (p-1-h, row-1-h) texels.
-        QCOMPARE(c.at(0, 0), float(std::min(1.0, std::hypot(p - 1 - h, row - 1 - h) / W)));
+        const double expected = 4.0 / W;
+        QVERIFY2(c.at(p - 4, row) <= expected + 1e-7 && c.at(p - 4, row) >= 0.99 * expected,
+                 qPrintable(QString("c = %1, expected %2").arg(c.at(p - 4, row)).arg(expected)));
+        // A corner texel: the peak is sqrt(10² + 7²) texels away.
+        const double corner = std::min(1.0, std::hypot(p, row) / W);
+        QVERIFY2(c.at(0, 0) <= corner + 1e-7 && c.at(0, 0) >= 0.99 * corner,
+                 qPrintable(QString("c = %1, expected %2").arg(c.at(0, 0)).arg(corner)));
+        // The peak's own cone: nothing is higher.
+        QCOMPARE(c.at(p, row), 1.0f);
     }
 
-    // ALGORITHMS.md §4: tracing with the cone map never skips the exact first intersection. Cones are
-    // read from the nearest texel, as the shader's GL_NEAREST sampler does. Every cone step that ends above the surface
-    // is at or before the exact hit; the step that lands inside brackets it.
+    // The stored cones against their definitions evaluated by dense sampling (apex at the texel
+    // centre; relaxed: points falling away from the apex itself): never wider than a sample
+    // shows (they are lower bounds), and on average at least 0.75 of it, on crops of the demo
+    // wall and of the two rough maps.
+    void conesAreAsWideAsTheirDefinitions_data() {
+        QTest::addColumn<int>("map");
+        QTest::addColumn<int>("kind");
+        for (int m : {0, 1, 2})
+            for (int k : {0, 1}) QTest::addRow("%s %s", m == 0 ? "demo wall" : m == 1 ? "rock" : "cracks", k ? "conservative" : "relaxed") << m << k;
+    }
+    void conesAreAsWideAsTheirDefinitions() {
+        QFETCH(int, map);
+        QFETCH(int, kind);
+        const int n = 40;
+        const Image full = map == 0 ? makeDemoScene(384).depth : makeRoughMap(map == 1 ? RoughMap::Rock : RoughMap::Cracks, 256);
+        Image depth(n, n, 1);
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) depth.at(x, y) = full.at(x + 17, y + 29);
+        ConeMapOptions o;
+        o.kind = kind ? ConeKind::Conservative : ConeKind::Relaxed;
+        const Image stored = computeConeMap(depth, o), sampled = sampleConeDefinition(depth, o, 6);
+        double sumStored = 0, sumSampled = 0;
+        for (std::size_t i = 0; i < stored.pixels.size(); ++i) {
+            sumStored += stored.pixels[i], sumSampled += sampled.pixels[i];
+            QVERIFY2(stored.pixels[i] <= sampled.pixels[i] + 1e-6, qPrintable(QString("texel %1: %2 > sampled %3").arg(i).arg(stored.pixels[i]).arg(sampled.pixels[i])));
+        }
+        const double ratio = sumStored / sumSampled;
+        qInfo("mean stored %.4f, mean sampled definition %.4f: %.3f of it", sumStored / stored.pixels.size(),
+              sumSampled / stored.pixels.size(), ratio);
+        QVERIFY(ratio >= 0.75);
+        QVERIFY(ratio <= 1.0 + 1e-6);
+    }
+
+    // ALGORITHMS.md §4: tracing with the cone map never skips the exact first intersection: every
+    // position the cone loop reaches above the surface (cone steps and probes) is at or before
+    // the exact hit, and the step that lands inside brackets it. 100 000 random rays in all
+    // (EL 5–90°, depth scales 0.02–0.3) over random and spiky maps, tiling or not.
     void coneSteppingNeverPassesTheFirstHit_data() {
         QTest::addColumn<int>("kind");
         QTest::addColumn<bool>("spiky");
@@ -161,7 +202,7 @@ private slots:
         QFETCH(bool, tiling);
         std::mt19937 rng(99 + kind * 7 + spiky * 3 + tiling);
         std::uniform_real_distribution<double> u(0.0, 1.0);
-        int rays = 0, inside = 0;
+        int rays = 0, inside = 0, probes = 0, steps = 0;
         for (int map = 0; map < 4; ++map) {
             const Image depth = randomMap(spiky ? 32 : 12 + map, spiky ? 24 : 10 + map, std::uint32_t(map * 13 + kind), spiky);
             ConeMapOptions o;
@@ -169,22 +210,25 @@ private slots:
             o.tiling = tiling;
             const HeightField field(depth, tiling), cones(computeConeMap(depth, o), tiling);
             ReliefSearch search(field, nullptr, &cones);
-            StepCounts steps;
-            steps.cone = 64;  // many steps: every one of them must be safe
-            for (int r = 0; r < 1500; ++r) {
-                const double az = u(rng) * 2 * M_PI, el = (3.0 + 86.0 * u(rng)) * M_PI / 180.0;
-                const double s = u(rng) < 0.5 ? 0.075 : 0.4;
+            search.setRelaxedCones(kind == 0);
+            StepCounts counts;
+            counts.cone = 64;  // many steps: every one of them must be safe
+            for (int r = 0; r < 3125; ++r) {
+                const double az = u(rng) * 2 * M_PI, el = (5.0 + 85.0 * u(rng)) * M_PI / 180.0;
+                const double s = 0.02 + 0.28 * u(rng);
                 const double reach = s / std::tan(el);
                 ReliefRay ray{u(rng), u(rng), reach * std::cos(az), reach * std::sin(az) / field.aspect()};
                 const RayHit exact = field.firstHit(ray);
                 ConeTrace trace;
                 double a, b;
-                search.coneSteps(ray, steps, a, b, &trace);
+                search.coneSteps(ray, counts, a, b, &trace);
                 ++rays;
                 const std::size_t above = trace.landedInside && !trace.positions.empty() ? trace.positions.size() - 1 : trace.positions.size();
-                for (std::size_t i = 0; i < above; ++i)
+                for (std::size_t i = 0; i < above; ++i) {
                     QVERIFY2(trace.positions[i] <= exact.t + 1e-9,
-                             qPrintable(QString("ray %1 step %2 at t=%3 passed the first hit %4").arg(r).arg(i).arg(trace.positions[i]).arg(exact.t)));
+                             qPrintable(QString("ray %1 %2 %3 at t=%4 passed the first hit %5").arg(r).arg(trace.probes[i] ? "probe" : "step").arg(i).arg(trace.positions[i]).arg(exact.t)));
+                    probes += trace.probes[i], ++steps;
+                }
                 if (trace.landedInside) {
                     ++inside;
                     QVERIFY2(trace.bracketStart <= exact.t + 1e-9 && exact.t <= trace.bracketEnd + 1e-9,
@@ -192,8 +236,8 @@ private slots:
                 }
             }
         }
-        qInfo("%d rays, %d landed inside within 64 cone steps", rays, inside);
-        QVERIFY(inside > rays / 5);
+        qInfo("%d rays, %d landed inside within 64 steps; %d of %d positions above the surface were probes", rays, inside, probes, steps);
+        QVERIFY(inside > rays * 9 / 10);
     }
 
     // Cancelling is measured in work, not milliseconds: a full run polls cancelled() at least

@@ -39,6 +39,108 @@ glm::dvec3 irradianceUp(const LightSet& s) {
     return e;
 }
 
+
+// The rules of ALGORITHMS.md §5.2 over a full-resolution summed-area table of e = Y·Ω in double
+// precision, every cut scanned: an independent statement of the regions, fast enough for probes
+// far too big for medianCutReference (which sums every candidate cut directly).
+std::vector<CutRegion> fullTableCut(const Image& p, int n) {
+    const int W = p.width, H = p.height;
+    std::vector<double> t(std::size_t(W + 1) * (H + 1), 0.0);
+    auto at = [&](int x, int y) -> double& { return t[std::size_t(y) * (W + 1) + x]; };
+    for (int y = 0; y < H; ++y) {
+        const double w = pixelSolidAngle(y, W, H);
+        double row = 0.0;
+        for (int x = 0; x < W; ++x) {
+            row += (0.2125 * p.at(x, y, 0) + 0.7154 * p.at(x, y, 1) + 0.0721 * p.at(x, y, 2)) * w;
+            at(x + 1, y + 1) = at(x + 1, y) + row;
+        }
+    }
+    auto energy = [&](const CutRegion& r) { return at(r.x1, r.y1) - at(r.x0, r.y1) - at(r.x1, r.y0) + at(r.x0, r.y0); };
+    const double tol = 1e-11 * at(W, H);
+    auto canSplit = [](const CutRegion& r) { return r.width() > 1 || r.height() > 1; };
+    auto split = [&](const CutRegion& r) {
+        bool alongX = r.width() * std::sin(M_PI * 0.5 * (r.y0 + r.y1) / H) >= r.height();
+        if (r.width() < 2) alongX = false;
+        if (r.height() < 2) alongX = true;
+        const int lo = alongX ? r.x0 : r.y0, hi = alongX ? r.x1 : r.y1;
+        const double total = energy(r);
+        auto diff = [&](int k) {
+            CutRegion a = r;
+            (alongX ? a.x1 : a.y1) = k;
+            return std::fabs(energy(a) - (total - energy(a)));
+        };
+        double m = INFINITY;
+        for (int k = lo + 1; k < hi; ++k) m = std::min(m, diff(k));
+        int best = lo + 1;
+        while (best < hi - 1 && diff(best) > m + tol) ++best;
+        CutRegion a = r, b = r;
+        (alongX ? a.x1 : a.y1) = best;
+        (alongX ? b.x0 : b.y0) = best;
+        return std::pair{a, b};
+    };
+    auto mostEnergetic = [&](const std::vector<CutRegion>& rs) {
+        double e = -INFINITY;
+        for (const CutRegion& r : rs)
+            if (canSplit(r)) e = std::max(e, energy(r));
+        for (int i = 0; i < int(rs.size()); ++i)
+            if (canSplit(rs[i]) && energy(rs[i]) >= e - tol) return i;
+        return -1;
+    };
+    auto splitAt = [&](std::vector<CutRegion>& rs, int i) {
+        const auto [a, b] = split(rs[i]);
+        rs[i] = a;
+        rs.insert(rs.begin() + i + 1, b);
+    };
+    std::vector<CutRegion> regions{{0, 0, W, H}};
+    for (int round = 0; (2 << round) <= n; ++round) {
+        std::vector<CutRegion> next;
+        int blocked = 0;
+        for (const CutRegion& r : regions) {
+            if (!canSplit(r)) {
+                next.push_back(r), ++blocked;
+                continue;
+            }
+            const auto [a, b] = split(r);
+            next.push_back(a), next.push_back(b);
+        }
+        for (int i = 0; i < blocked; ++i)
+            if (const int j = mostEnergetic(next); j >= 0) splitAt(next, j);
+        regions = std::move(next);
+    }
+    while (int(regions.size()) < n)
+        if (const int j = mostEnergetic(regions); j >= 0) splitAt(regions, j);
+        else break;
+    return regions;
+}
+
+// A sky with texture: the procedural sky (sun included) times noise, a dark ground with bright
+// patches, and a few hot pixels.
+Image texturedSky(int w, int h, unsigned seed) {
+    Image p = makeSkyProbe(w, h);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float n = 0.5f + u(rng);
+            for (int c = 0; c < 3; ++c) {
+                float& v = p.at(x, y, c);
+                v = y > h / 2 ? 0.05f * n * (((x / 37 + y / 23) % 5 == 0) ? 20.0f : 1.0f) : v * n;
+            }
+        }
+    for (int i = 0; i < 40; ++i) {
+        const int x = int(u(rng) * w), y = int(u(rng) * h);
+        for (int c = 0; c < 3; ++c) p.at(x, y, c) = 500.0f * u(rng);
+    }
+    return p;
+}
+
+bool sameRegions(const std::vector<CutRegion>& a, const std::vector<CutRegion>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a[i].x0 != b[i].x0 || a[i].y0 != b[i].y0 || a[i].x1 != b[i].x1 || a[i].y1 != b[i].y1) return false;
+    return true;
+}
+
 }  // namespace
 
 class TestMedianCut : public QObject {
@@ -144,6 +246,41 @@ private slots:
                 QCOMPARE(a.regions[i].y1, b.regions[i].y1);
                 QVERIFY(relErr(a.lights.lights[i].power, b.lights.lights[i].power) < 1e-9);
                 QVERIFY(glm::length(a.lights.lights[i].direction - b.lights.lights[i].direction) < 1e-9);
+            }
+        }
+    }
+
+    // The fast path sums whole bands of rows from a small table and the rest of each region's rows
+    // directly: on probes of many bands (heights that are and are not a multiple of the band) it
+    // cuts exactly the regions of the rules, and each light is its region's direct sum.
+    void bandTableGivesTheRegionsOfTheRules() {
+        const Image mid = texturedSky(200, 100, 3);  // 100 rows: six bands and 4 rows
+        for (int n : {3, 64, 256}) {
+            const MedianCutResult a = medianCut(mid, n), b = medianCutReference(mid, n);
+            QVERIFY2(sameRegions(a.regions, b.regions), qPrintable(QString("200x100, n = %1").arg(n)));
+            for (std::size_t i = 0; i < a.regions.size(); ++i) {
+                QCOMPARE(a.lights.lights[i].power.x, b.lights.lights[i].power.x);  // the same sums: bit-identical
+                QCOMPARE(a.lights.lights[i].direction.z, b.lights.lights[i].direction.z);
+            }
+        }
+        for (const auto& [w, h] : {std::pair{1024, 512}, std::pair{1000, 500}}) {
+            const Image big = texturedSky(w, h, 11);
+            for (int n : {37, 1000, 1024}) {
+                const MedianCutResult a = medianCut(big, n);
+                QVERIFY2(sameRegions(a.regions, fullTableCut(big, n)), qPrintable(QString("%1x%2, n = %3").arg(w).arg(h).arg(n)));
+                // Every pixel in exactly one region; power = the region's Σ RGB·Ω summed row by row.
+                std::size_t area = 0;
+                for (std::size_t i = 0; i < a.regions.size(); ++i) {
+                    const CutRegion& r = a.regions[i];
+                    area += std::size_t(r.width()) * r.height();
+                    double g = 0.0;
+                    for (int y = r.y0; y < r.y1; ++y) {
+                        const double sa = pixelSolidAngle(y, w, h);
+                        for (int x = r.x0; x < r.x1; ++x) g += big.at(x, y, 1) * sa;
+                    }
+                    QVERIFY(a.lights.lights[i].power.y == g);
+                }
+                QCOMPARE(area, std::size_t(w) * h);
             }
         }
     }

@@ -346,7 +346,7 @@ void TestSearch::methodNamesRoundTrip() {
     }
     // Every method once, with its own name.
     QCOMPARE(int(names.size()), int(allMethods.size()));
-    QCOMPARE(int(seen.size()), int(Method::ConeConservative) + 1);
+    QCOMPARE(int(seen.size()), int(Method::MaxMip) + 1);  // the last enumerator
     QCOMPARE(std::count(list.begin(), list.end(), ','), std::ptrdiff_t(allMethods.size() - 1));
     for (const char* bad : {"", "Relief", "relief ", "cones", "cone_secant", "parallax_limited"}) QVERIFY2(!parseMethod(bad), bad);
 }

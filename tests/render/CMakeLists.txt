@@ -24,3 +24,9 @@ set_target_properties(tst_filtering PROPERTIES AUTOMOC ON)
 # and curved-model accuracy against the CPU displaced-surface reference.
 relievo_add_test(tst_models_render SOURCES tst_models_render.cpp LIBS relievo_headless)
 set_target_properties(tst_models_render PROPERTIES AUTOMOC ON)
+# Method maxmip on the GL path: exact hits on the demo wall and rough maps, shadows (issue 13).
+relievo_add_test(tst_maxmip_render SOURCES tst_maxmip_render.cpp LIBS relievo_headless)
+set_target_properties(tst_maxmip_render PROPERTIES AUTOMOC ON)
+# Horizon-map shadows against marched ones on the demo wall; the light power cutoff (issue 13).
+relievo_add_test(tst_horizon_render SOURCES tst_horizon_render.cpp LIBS relievo_headless)
+set_target_properties(tst_horizon_render PROPERTIES AUTOMOC ON)

@@ -164,6 +164,8 @@ private slots:
         Image normals = computeNormals(depth, s.depthScale, false);
         const HeightField coneField = cone.empty() ? HeightField() : HeightField(cone, false);
         ReliefSearch cpu(field, &normals, cone.empty() ? nullptr : &coneField);
+        const MaxMipPyramid pyramid(depth);  // maxmip's twin traces the pyramid the renderer built
+        cpu.setMaxMip(&pyramid);
         const double agree = agreementWithCpu(acc, cpu, m, s.steps, field, s.depthScale);
         qInfo("%s: GPU and CPU agree on %.2f%% of pixels", methodName(m).data(), 100 * agree);
         QVERIFY(agree >= 0.98);
