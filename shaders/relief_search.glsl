@@ -165,23 +165,32 @@ bool cellHit(vec2 uv, vec2 duv, float z, float dz, float dtMax, out float dtHit,
 // steps test the surface; conservative ones never do. When the steps run out above the surface,
 // `fallback` linear steps carry on to the end of the volume. Mirrors ReliefSearch::coneSteps.
 #define CONE_RELAXED (METHOD == METHOD_CONE || METHOD == METHOD_CONE_SECANT)
+// A shadow ray only asks whether the surface is met before the shaded point: reaching this t
+// above the surface answers "no" (visibilityToward sets it; 2 = search to the end).
+float g_searchStop = 2.0;
 void coneSteps(vec2 entry, vec2 stepUV, int fallback, out float tAbove, out float tInside) {
     float rho = length(vec2(stepUV.x, stepUV.y * u_aspect));
     ivec2 size = textureSize(u_cone, 0);
     vec2 fsize = vec2(size);
     float minStep = min(rho > 0.0 ? 0.125 / (fsize.x * rho) : 1e30, 1.0 / 1024.0);
+    float invW = 1.0 / fsize.x;
+    vec2 invSize = 1.0 / fsize;
     float t = 0.0;
     tAbove = 0.0;
     tInside = 1.0;
     for (int i = 0; i < u_coneSteps; ++i) {
+        if (t >= g_searchStop) {
+            tAbove = tInside = t;
+            return;
+        }
         vec2 uv = rayUV(entry, stepUV, t);
         float z = t - (t * t) * g_rayBend;
-        vec2 k = floor(uv * fsize);
-        vec2 kc = u_tiling ? k : clamp(k, vec2(0.0), fsize - 1.0);
-        vec2 off = uv - (kc + 0.5) / fsize;
-        float delta = length(vec2(off.x, off.y * u_aspect));
-        vec2 wrapped = kc - fsize * floor(kc / fsize);
-        vec2 dc = texelFetch(u_cone, ivec2(wrapped), 0).rg;
+        // In texels (square in plane widths: a texel is 1/W both ways).
+        vec2 P = uv * fsize;
+        vec2 kc = u_tiling ? floor(P) : clamp(floor(P), vec2(0.0), fsize - 1.0);
+        float delta = length(P - kc - 0.5) * invW;
+        if (u_tiling) kc -= fsize * floor(kc * invSize);
+        vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
         ++g_fetches;
         float s = rho + dc.y > 0.0 ? (dc.y * (dc.x - z) - delta) / (rho + dc.y) : -1.0;
         if (s >= minStep) {

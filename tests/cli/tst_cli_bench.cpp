@@ -48,7 +48,7 @@ private slots:
         const QJsonObject doc = readJson(dir + "/wavy.json");
         QCOMPARE(doc["maps"].toString(), QStringLiteral("wavy.exr 64x48"));
         const auto acc = accuracy(doc);
-        QCOMPARE(int(acc.size()), 13);
+        QCOMPARE(int(acc.size()), int(allMethods.size()));
         // A real answer on these maps: a searching method beats plain parallax.
         QVERIFY2(acc.at("relief") > acc.at("parallax"), qPrintable(QString("%1 vs %2").arg(acc.at("relief")).arg(acc.at("parallax"))));
         // --invert measures another surface (the same map upside down): other hits.
