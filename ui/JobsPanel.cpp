@@ -53,6 +53,7 @@ QString productLabel(JobKind kind) {
     case JobKind::Environment: return JobsPanel::tr("Environment");
     case JobKind::ProbePreview: return JobsPanel::tr("Probe preview");
     case JobKind::Macro: return JobsPanel::tr("Model mesh");
+    case JobKind::Horizon: return JobsPanel::tr("Horizon map");
     }
     return {};
 }
@@ -69,7 +70,7 @@ void JobsPanel::rebuild() {
     bool anyStopped = false;
     if (scheduler_) {
         for (JobKind kind : {JobKind::Model, JobKind::Normals, JobKind::RelaxedCones, JobKind::ConservativeCones,
-                             JobKind::Environment, JobKind::ProbePreview, JobKind::Macro}) {
+                             JobKind::Environment, JobKind::ProbePreview, JobKind::Macro, JobKind::Horizon}) {
             const ProductState state = scheduler_->state(kind);
             if (state != ProductState::Cancelled && state != ProductState::Failed) continue;
             anyStopped = true;

@@ -142,6 +142,10 @@ MainWindow::MainWindow(QWidget* parent)
     connect(doc_, &Document::modifiedChanged, this, &MainWindow::updateTitle);
     connect(doc_, &Document::filePathChanged, this, &MainWindow::updateTitle);
     connect(scheduler_, &Scheduler::failed, this, &MainWindow::showError);
+    // The horizon-map cache's note (a damaged entry removed and recomputed).
+    connect(scheduler_, &Scheduler::horizonChanged, this, [this] {
+        if (const auto h = scheduler_->horizon(); h && !h->message.isEmpty()) statusBar()->showMessage(h->message, 15000);
+    });
     connect(scheduler_, &Scheduler::requestEnded, this, [this](bool, bool cancelled) {
         if (cancelled && scheduler_->scene()) statusBar()->showMessage(tr("Loading stopped; showing the previous model"), 8000);
     });

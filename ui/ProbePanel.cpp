@@ -105,6 +105,29 @@ ProbePanel::ProbePanel(Document* doc, Scheduler* scheduler, QWidget* parent)
     count->setToolTip(tr("How many median-cut lights the probe is sampled into (computed in the background)"));
     ef->addRow(tr("Lights"), count);
     controls_->onChange({Param::LightSetPath}, [this, count] { count->setEnabled(doc_->project().probe.lightSetPath.empty()); });
+    // Many-light shadows (ALGORITHMS.md §11): how the lights' self-shadows are found, and which
+    // faint lights are left out.
+    QComboBox* shadowMethod = controls_->combo(Param::ShadowMethod);
+    shadowMethod->setObjectName("shadowMethod");
+    shadowMethod->setItemText(shadowMethod->findData(int(ShadowMethod::March)), tr("Ray-marched"));
+    shadowMethod->setItemText(shadowMethod->findData(int(ShadowMethod::Horizon)), tr("Horizon map"));
+    shadowMethod->setToolTip(tr("How the lights' self-shadows are found. Ray-marched: a shadow ray per light and pixel "
+                                "(exact to the method's steps; slower with more lights). Horizon map: one lookup per pixel "
+                                "shared by all lights, from a map computed once per depth map in the background (see Jobs) "
+                                "and cached; ray-marched until it is ready. Needs a searching method and self-shadows on."));
+    ef->addRow(tr("Shadows"), shadowMethod);
+    QDoubleSpinBox* cutoff = controls_->real(Param::LightCutoff);
+    cutoff->setObjectName("lightCutoff");
+    cutoff->setSpecialValueText(tr("0 (keep all)"));
+    cutoff->setToolTip(tr("Leaves out the lights fainter than this fraction of the brightest light, with their shadow "
+                          "rays (0 keeps all). Under a sky with a sun, 0.05 drops the faint sky lights and changes "
+                          "little. Lights below the surface's horizon are always left out."));
+    ef->addRow(tr("Light cutoff"), cutoff);
+    controls_->onChange({Param::LightingMode}, [this, shadowMethod, cutoff] {
+        const bool lightSet = doc_->project().render.lighting == LightingMode::LightSet;
+        shadowMethod->setEnabled(lightSet);
+        cutoff->setEnabled(lightSet);
+    });
     QComboBox* placement = controls_->combo(Param::Placement);
     placement->setToolTip(tr("Floor: the surface faces the zenith. Wall: it faces the horizon at the probe's centre column"));
     ef->addRow(tr("Placement"), placement);

@@ -19,11 +19,22 @@ const char* jobKindName(JobKind kind) {
     case JobKind::Environment: return "environment";
     case JobKind::ProbePreview: return "probe preview";
     case JobKind::Macro: return "macro";
+    case JobKind::Horizon: return "horizon map";
     }
     return "unknown";
 }
 
 JobKind coneJob(ConeKind kind) { return kind == ConeKind::Relaxed ? JobKind::RelaxedCones : JobKind::ConservativeCones; }
+
+std::optional<HorizonKey> horizonKey(const Project& project) {
+    const RenderSettings& r = project.render;
+    if (r.shadowMethod != ShadowMethod::Horizon || !r.shadows || r.lighting != LightingMode::LightSet) return std::nullopt;
+    if (!methodSearches(r.method) && !(project.splitView && methodSearches(project.splitMethod))) return std::nullopt;
+    HorizonKey key;
+    key.model = scene::modelKey(project);
+    key.tiling = r.tiling;
+    return key;
+}
 
 namespace {
 
@@ -62,6 +73,7 @@ Scheduler::~Scheduler() {
     cancel(environment_);
     cancel(preview_);
     cancel(macro_);
+    cancel(horizon_);
 }
 
 template <class K, class V> void Scheduler::cancel(Slot<K, V>& slot) {
@@ -148,7 +160,10 @@ void Scheduler::start(Slot<K, V>& slot, JobKind kind, const QString& name, const
 }
 
 void Scheduler::onDocumentChanged(const ChangeSet& changes) {
-    if (changes.products.without(Product::View).empty()) return;  // a camera drag: nothing to build
+    // A camera drag: nothing to build. The horizon map's need is decided by view settings.
+    if (changes.products.without(Product::View).empty() &&
+        !changes.any({Param::ShadowMethod, Param::Shadows, Param::LightingMode, Param::SplitView, Param::SplitMethod}))
+        return;
     if (changes.params.all()) {
         // New or Open: the user asks for everything again, so earlier failures are retried
         // (a file fixed meanwhile loads now).
@@ -158,6 +173,7 @@ void Scheduler::onDocumentChanged(const ChangeSet& changes) {
         clearStop(environment_);
         clearStop(preview_);
         clearStop(macro_);
+        clearStop(horizon_);
     }
     if (changes.touches(Product::Model)) {
         failedRequest_.reset();
@@ -214,6 +230,7 @@ void Scheduler::update() {
     });
 
     updateCones(p, model);
+    updateHorizon(p, model);
 
     // Environment.
     const std::optional<scene::EnvironmentKey> ek = scene::environmentKey(p);
@@ -345,6 +362,42 @@ void Scheduler::updateCones(const Project& p, const std::shared_ptr<const ModelP
     }
 }
 
+void Scheduler::updateHorizon(const Project& p, const std::shared_ptr<const ModelProduct>& model) {
+    const std::optional<HorizonKey> want = horizonKey(p);
+    // Not needed, or its model is not here yet: a running job is of no use (its result never
+    // lands). A held map stays; asking for horizon shadows again forgets a cancel or failure.
+    if (!want || !model) {
+        cancel(horizon_);
+        if (!want) clearStop(horizon_);
+        return;
+    }
+    const HorizonKey key = *want;
+    aim(horizon_, key, [&] {
+        start(horizon_, JobKind::Horizon, tr("Horizon map"), key,
+              [model, key](Progress& pr) {
+                  auto h = std::make_shared<HorizonProduct>();
+                  h->key = key;
+                  HorizonMapOptions options;
+                  options.sectors = key.sectors;
+                  options.tiling = key.tiling;
+                  std::string message;
+                  // Through the cone maps' cache folder: a depth seen before loads in milliseconds.
+                  h->map = horizonMapFor(model->model.depth, options, ConeCache::defaultFolder(), &pr, &h->fromCache,
+                                         &message);
+                  h->message = QString::fromStdString(message);
+                  return std::shared_ptr<const HorizonProduct>(std::move(h));
+              },
+              [this] { emit horizonChanged(); });
+    });
+}
+
+std::shared_ptr<const HorizonProduct> Scheduler::horizon() const {
+    const auto& shown = normals_.held;
+    const auto& h = horizon_.held;
+    if (!shown || !h || !(h->key.model == shown->key.model) || h->key.tiling != doc_->project().render.tiling) return nullptr;
+    return h;
+}
+
 std::shared_ptr<const ConeResult> Scheduler::cone(ConeKind kind) const {
     const auto& shown = normals_.held;
     if (!shown) return nullptr;
@@ -472,6 +525,11 @@ ProductState Scheduler::state(JobKind kind) const {
         const ProductState s = macro_.stateFor(*want);
         return s == ProductState::Ready && !mismatch_.isEmpty() ? ProductState::Failed : s;
     }
+    case JobKind::Horizon: {
+        const auto hk = horizonKey(p);
+        if (!hk) return ProductState::NotNeeded;
+        return modelHere ? horizon_.stateFor(*hk) : ProductState::Waiting;
+    }
     }
     return ProductState::NotNeeded;
 }
@@ -486,6 +544,7 @@ QString Scheduler::failure(JobKind kind) const {
     case JobKind::Environment: return environment_.error;
     case JobKind::ProbePreview: return preview_.error;
     case JobKind::Macro: return mismatch_.isEmpty() ? macro_.error : mismatch_;
+    case JobKind::Horizon: return horizon_.error;
     }
     return {};
 }
@@ -499,6 +558,7 @@ void Scheduler::compute(JobKind kind) {
     case JobKind::Environment: clearStop(environment_); break;
     case JobKind::ProbePreview: clearStop(preview_); break;
     case JobKind::Macro: clearStop(macro_); break;
+    case JobKind::Horizon: clearStop(horizon_); break;
     }
     update();
     emit productStateChanged();
@@ -506,7 +566,7 @@ void Scheduler::compute(JobKind kind) {
 
 bool Scheduler::ready() const {
     if (requestJob_ || model_.job || normals_.job || cones_[0].job || cones_[1].job || environment_.job || preview_.job ||
-        macro_.job)
+        macro_.job || horizon_.job)
         return false;
     const Project& p = doc_->project();
     const scene::ModelKey mk = scene::modelKey(p);
@@ -515,6 +575,7 @@ bool Scheduler::ready() const {
         if (!normals_.settled(scene::normalsKey(p))) return false;
         for (const scene::ConeKey& k : scene::coneKeys(p))
             if (!cones_[coneIndex(k.kind)].settled(k)) return false;
+        if (const auto hk = horizonKey(p); hk && !horizon_.settled(*hk)) return false;
     }
     if (const auto mak = scene::macroKey(p); mak && !macro_.settled(*mak)) return false;
     if (const auto ek = scene::environmentKey(p)) {

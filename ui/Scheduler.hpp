@@ -5,12 +5,13 @@
 // cancelled and, should it finish anyway, its result is dropped. Cache keys, hashes, thumbnails
 // and info texts are all made inside the jobs, so a result lands on the GUI thread as a pointer.
 //
-// Products depend on each other as core/scene says: normals and cone maps on the model, the
-// probe preview on the environment. A dependent job starts once the product it needs has landed
+// Products depend on each other as core/scene says: normals, cone maps and the horizon map on
+// the model, the probe preview on the environment. A dependent job starts once the product it needs has landed
 // for the current key. The viewport and panels read what the scheduler holds; everything it
 // holds stays until a product of a newer key replaces it (the previous model stays on screen
 // while the next loads).
 #include "core/project/Parameters.hpp"
+#include "core/relief/HorizonMap.hpp"
 #include "core/scene/Scene.hpp"
 #include "render/Renderer.hpp"
 
@@ -63,13 +64,33 @@ struct MacroProduct {
     QString info;  // Macro::info(): triangles, hole pixels, warnings
 };
 
+// The horizon map (ALGORITHMS.md §11) of a model's depth, for light sets' shadows. Its key is
+// the model, the tiling and the sector count (the options horizonMapFor() caches by).
+struct HorizonKey {
+    scene::ModelKey model;
+    bool tiling = false;
+    int sectors = HorizonMapOptions{}.sectors;
+    bool operator==(const HorizonKey&) const = default;
+};
+// The horizon map the project asks for: shadow method "horizon", self-shadows on, light-set
+// lighting and a searching method shown (alone or in either half of a split view); else none
+// (the renderer marches, or draws no shadows at all).
+std::optional<HorizonKey> horizonKey(const Project& project);
+
+struct HorizonProduct {
+    HorizonKey key;
+    HorizonMap map;
+    bool fromCache = false;
+    QString message;  // the cache's note (a damaged entry recomputed), else empty
+};
+
 struct PreviewProduct {
     scene::ProbePreviewKey key;
     QImage image;  // the probe with its median-cut regions, display-referred
 };
 
 // The kinds of job the scheduler starts (the test hook records them in order).
-enum class JobKind { Model, Normals, RelaxedCones, ConservativeCones, Environment, ProbePreview, Macro };
+enum class JobKind { Model, Normals, RelaxedCones, ConservativeCones, Environment, ProbePreview, Macro, Horizon };
 const char* jobKindName(JobKind kind);
 // The job that makes the cone map of `kind`.
 JobKind coneJob(ConeKind kind);
@@ -113,6 +134,10 @@ public:
     // together) and the two fit (scene::checkMacroMaps); a macro that failed to build, or whose
     // maps do not fit, leaves the last good one shown, with the error sent as failed().
     std::shared_ptr<const MacroProduct> shownMacro() const { return shownMacro_; }
+    // The horizon map of the shown scene's model and the document's tiling (null: none yet, or
+    // another model's). A map stays held when the project stops asking for it (switching back
+    // to horizon shadows finds it); the viewport drops it when the model changes.
+    std::shared_ptr<const HorizonProduct> horizon() const;
 
     // Every product the current project asks for has landed (or failed) and nothing runs.
     bool ready() const;
@@ -143,6 +168,7 @@ signals:
     void probePreviewChanged(); // probePreview()
     void macroChanged();        // macro() landed
     void shownMacroChanged();   // shownMacro()
+    void horizonChanged();      // horizon() landed
     void failed(const QString& message);
     // state() of some product may have changed (a job started, landed, failed or was cancelled).
     void productStateChanged();
@@ -187,6 +213,7 @@ private:
     void onDocumentChanged(const ChangeSet& changes);
     void update();
     void updateCones(const Project& p, const std::shared_ptr<const ModelProduct>& model);
+    void updateHorizon(const Project& p, const std::shared_ptr<const ModelProduct>& model);
     void updateShownMacro(const Project& p);
     void cancelRequest();
 
@@ -199,6 +226,7 @@ private:
     Slot<scene::EnvironmentKey, EnvironmentProduct> environment_;
     Slot<scene::ProbePreviewKey, PreviewProduct> preview_;
     Slot<scene::MacroKey, MacroProduct> macro_;
+    Slot<HorizonKey, HorizonProduct> horizon_;
     std::shared_ptr<const MacroProduct> shownMacro_;
     // scene::checkMacroMaps refused the current macro with the current maps (empty: they fit).
     QString mismatch_;

@@ -26,6 +26,24 @@ QString coneStatusText(const Scheduler& scheduler, Method shown, Method asked) {
     }
 }
 
+QString horizonStatusText(const Scheduler& scheduler, bool shown) {
+    switch (scheduler.state(JobKind::Horizon)) {
+    case ProductState::NotNeeded: return {};
+    case ProductState::Cancelled:
+        return QCoreApplication::translate(context, "horizon map cancelled — ray-marched shadows");
+    case ProductState::Failed: {
+        const QString why = scheduler.failure(JobKind::Horizon).section('\n', 0, 0);
+        return QCoreApplication::translate(context, "horizon map failed: %1 — ray-marched shadows").arg(why);
+    }
+    case ProductState::Ready:
+        if (shown) return {};
+        break;  // landed; the view takes it on its next paint
+    case ProductState::Waiting:
+    case ProductState::Running: break;
+    }
+    return QCoreApplication::translate(context, "ray-marched shadows until the horizon map is ready");
+}
+
 QString studioErrorText(const QString& coreMessage) {
     // core/image/DepthMap.cpp ends its refusals of colour and many-channel images with
     // "; choose one channel with --channel" / "; choose one with --channel".

@@ -156,7 +156,7 @@ Viewport::Viewport(Document* document, Scheduler* scheduler, QWidget* parent)
     // Every change repaints (the view is in every change set); nothing else happens here.
     connect(doc_, &Document::changed, this, qOverload<>(&QWidget::update));
     for (auto signal : {&Scheduler::sceneChanged, &Scheduler::conesChanged, &Scheduler::environmentChanged,
-                        &Scheduler::productStateChanged, &Scheduler::shownMacroChanged})
+                        &Scheduler::productStateChanged, &Scheduler::shownMacroChanged, &Scheduler::horizonChanged})
         connect(scheduler_, signal, this, &Viewport::sync);
     // The cone maps shown depend on the tiling of the document too (Scheduler::cone).
     connect(doc_, &Document::changed, this, [this](const ChangeSet& c) {
@@ -235,6 +235,11 @@ void Viewport::sync() {
             conesPending_[k] = true;
         }
     }
+    // The horizon map follows the shown model: another model's (or tiling's) is dropped at once.
+    if (auto horizon = scheduler_->horizon(); horizon != horizon_) {
+        horizon_ = std::move(horizon);
+        horizonPending_ = true;
+    }
     if (auto env = scheduler_->environment(); env != environment_) {
         environment_ = std::move(env);
         environmentPending_ = true;
@@ -289,6 +294,7 @@ void Viewport::paintGL() {
             pendingScene_.reset();
             hasScene_ = true;
             conesPending_[0] = conesPending_[1] = true;
+            horizonPending_ = true;  // setScene() removed it too
         }
         if (meshPending_) {
             renderer_->setMesh(macro_ ? macro_->macro.mesh : nullptr, macro_ ? macro_->macro.holeMask : Image{});
@@ -305,6 +311,14 @@ void Viewport::paintGL() {
             // (the progressive key holds that texture), not when the other kind lands.
             renderer_->setConeMap(cones_[k] ? cones_[k]->product.cone : Image{}, kind);
             conesPending_[k] = false;
+        }
+        if (horizonPending_) {
+            // Light sets asking for horizon shadows march without it: a picture begun so is
+            // started again with the map (and one begun with it, when it goes).
+            const bool had = renderer_->hasHorizonMap();
+            renderer_->setHorizonMap(horizon_ ? horizon_->map : HorizonMap{});
+            if (had || renderer_->hasHorizonMap()) renderer_->restartProgressive();
+            horizonPending_ = false;
         }
         const qreal dpr = devicePixelRatioF();
         // Rounded as QOpenGLWidget sizes its framebuffer (QSize * qreal), or a fractional scale
@@ -386,6 +400,10 @@ void Viewport::paintGL() {
             if (p.splitView) note(p.splitMethod);
             if (!notes.isEmpty()) text += QStringLiteral("  (%1)").arg(notes.join(QStringLiteral("; ")));
         }
+        // Horizon-map shadows asked for, the map not there yet (computing, cancelled, failed).
+        const QString horizonNote = horizonStatusText(*scheduler_, renderer_->hasHorizonMap());
+        marchingForHorizon_ = !horizonNote.isEmpty();
+        if (marchingForHorizon_) text += QStringLiteral("\n(%1)").arg(horizonNote);
         if (complete && slices_ == 1) {
             // A frame within one budget: its GL time is the frame time.
             text += tr("\n%1 ms per frame (%2 fps)").arg(lastFrameMs_, 0, 'f', 1).arg(1000.0 / std::max(lastFrameMs_, 1e-3), 0, 'f', 1);

@@ -24,6 +24,7 @@ class Document;
 class Scheduler;
 struct ConeResult;
 struct EnvironmentProduct;
+struct HorizonProduct;
 struct MacroProduct;
 
 class Viewport : public QOpenGLWidget {
@@ -37,6 +38,10 @@ public:
     bool hasEnvironment() const { return environment_ != nullptr; }
     // True when a cone method is shown with interval mapping while its cone map is computed.
     bool showingSubstitute() const { return substituting_; }
+    // The renderer has the horizon map of the shown model (Scheduler::horizon()), and frames
+    // with horizon-map shadows march while the project asks for it without one (tests).
+    bool rendererHasHorizonMap() const { return renderer_ && renderer_->hasHorizonMap(); }
+    bool marchingForHorizon() const { return marchingForHorizon_; }
     bool lightMode() const { return lightMode_; }
     void setLightMode(bool on);
     // GL work of the last paint (one slice of a progressive picture), wall-clock milliseconds.
@@ -107,6 +112,10 @@ private:
     bool substituting_ = false;
     std::shared_ptr<const EnvironmentProduct> environment_;
     bool environmentPending_ = false;
+    // The horizon map shown, to be given to the renderer on the next paint.
+    std::shared_ptr<const HorizonProduct> horizon_;
+    bool horizonPending_ = false;
+    bool marchingForHorizon_ = false;
     // The macrostructure shown, to be given to the renderer on the next paint.
     std::shared_ptr<const MacroProduct> macro_;
     bool meshPending_ = false;

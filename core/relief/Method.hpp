@@ -40,7 +40,7 @@ struct StepCounts {
     int binary = 8;
     int secant = 2;
     int iterations = 4;  // iterative parallax
-    int cone = 10;       // cone steps
+    int cone = 24;       // cone loop iterations (cone steps and exact cells; most rays stop far sooner)
     bool operator==(const StepCounts&) const = default;
 };
 inline constexpr int maxStepCount = limits::maxStepCount;

@@ -58,3 +58,10 @@ set_target_properties(tst_probe_editor PROPERTIES AUTOMOC ON)
 target_compile_definitions(tst_probe_editor PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
 add_dependencies(tst_probe_editor relievo-cli)
 set_tests_properties(tst_probe_editor PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 300)
+# Horizon-map shadows in the studio (issue 13): the background job with progress, marched frames
+# meanwhile, the view == relievo-cli render --project, save/reopen, cancel leaves no map.
+relievo_add_test(tst_horizon SOURCES tst_horizon.cpp LIBS relievo_ui)
+set_target_properties(tst_horizon PROPERTIES AUTOMOC ON)
+target_compile_definitions(tst_horizon PRIVATE RELIEVO_CLI="$<TARGET_FILE:relievo-cli>")
+add_dependencies(tst_horizon relievo-cli)
+set_tests_properties(tst_horizon PROPERTIES ENVIRONMENT "GALLIUM_DRIVER=llvmpipe;QT_QPA_PLATFORM=xcb" TIMEOUT 600 RUN_SERIAL TRUE)
