@@ -50,13 +50,13 @@ const Image& demoDepth(int size) {
 // core/ConeMap.cpp (per-thread traversal stacks, a few KiB, are left out):
 //   - Cells::cells_: one Bounds (5 doubles, 40 bytes) per surface cell; non-tiling there are
 //     (W+1)(H+1) cells (the border cells with clamped corners included);
-//   - Cells::gradMax_: one double (8 bytes) per cell;
+//   - Cells::patches_: one Patch (the cell's 4 corner depths, 32 bytes) per cell;
 //   - ConeSolver::levels_ (computeConeMap only; the brute force builds no tree): the quadtree,
 //     level 0 a copy of the cells' bounds, then levels halving each side (rounding up) down to
 //     1x1, about (4/3)(W+1)(H+1) Bounds in all;
 //   - the output: one float per texel.
-// For large maps this tends to 40 + 8 + (4/3)*40 + 4 ≈ 105.3 bytes per texel with the tree,
-// 52 without.
+// For large maps this tends to 40 + 32 + (1/3)*40 + 4 ≈ 89.3 bytes per texel with the tree,
+// 76 without.
 double extraBytesPerTexel(int W, int H, bool withTree) {
     constexpr double boundsBytes = 5 * sizeof(double);
     const double cells = double(W + 1) * double(H + 1);
@@ -67,7 +67,7 @@ double extraBytesPerTexel(int W, int H, bool withTree) {
     }
     if (withTree) treeNodes -= cells;  // level 0 of the quadtree is Cells::cells_ itself
     const double bytes = cells * boundsBytes        // Cells::cells_
-                         + cells * sizeof(double)   // Cells::gradMax_
+                         + cells * 4 * sizeof(double)  // Cells::patches_
                          + treeNodes * boundsBytes  // ConeSolver::levels_ (levels 1 and up)
                          + double(W) * H * sizeof(float);  // output
     return bytes / (double(W) * H);

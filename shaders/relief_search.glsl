@@ -165,6 +165,7 @@ bool cellHit(vec2 uv, vec2 duv, float z, float dz, float dtMax, out float dtHit,
 // steps test the surface; conservative ones never do. When the steps run out above the surface,
 // `fallback` linear steps carry on to the end of the volume. Mirrors ReliefSearch::coneSteps.
 #define CONE_RELAXED (METHOD == METHOD_CONE || METHOD == METHOD_CONE_SECANT)
+const int CONE_EXACT_CELLS = 16;  // ReliefSearch.hpp's coneExactCells
 // A shadow ray only asks whether the surface is met before the shaded point: reaching this t
 // above the surface answers "no" (visibilityToward sets it; 2 = search to the end).
 float g_searchStop = 2.0;
@@ -178,22 +179,36 @@ void coneSteps(vec2 entry, vec2 stepUV, int fallback, out float tAbove, out floa
     float t = 0.0;
     tAbove = 0.0;
     tInside = 1.0;
-    for (int i = 0; i < u_coneSteps; ++i) {
-        if (t >= g_searchStop) {
-            tAbove = tInside = t;
-            return;
-        }
-        vec2 uv = rayUV(entry, stepUV, t);
-        float z = t - (t * t) * g_rayBend;
-        // In texels (square in plane widths: a texel is 1/W both ways).
-        vec2 P = uv * fsize;
-        vec2 kc = u_tiling ? floor(P) : clamp(floor(P), vec2(0.0), fsize - 1.0);
-        float delta = length(P - kc - 0.5) * invW;
-        if (u_tiling) kc -= fsize * floor(kc * invSize);
-        vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
-        ++g_fetches;
-        float s = rho + dc.y > 0.0 ? (dc.y * (dc.x - z) - delta) / (rho + dc.y) : -1.0;
-        if (s >= minStep) {
+    // Up to u_coneSteps cone steps and CONE_EXACT_CELLS exact cell tests. Two nested loops:
+    // runs of cone steps, each ended by one cell test. Fragments are shaded in groups that run a
+    // loop until all of them leave it, so keeping the rare cell test out of the cone steps' loop
+    // saves doing both each time.
+    int cones = u_coneSteps, cells = CONE_EXACT_CELLS;
+    while (true) {
+        bool stalled = false;
+        vec2 uv;
+        float z;
+        while (true) {
+            if (t >= g_searchStop) {
+                tAbove = tInside = t;
+                return;
+            }
+            uv = rayUV(entry, stepUV, t);
+            z = t - (t * t) * g_rayBend;
+            // In texels (square in plane widths: a texel is 1/W both ways).
+            vec2 P = uv * fsize;
+            vec2 kc = u_tiling ? floor(P) : clamp(floor(P), vec2(0.0), fsize - 1.0);
+            float delta = length(P - kc - 0.5) * invW;
+            if (u_tiling) kc -= fsize * floor(kc * invSize);
+            vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
+            ++g_fetches;
+            float s = rho + dc.y > 0.0 ? (dc.y * (dc.x - z) - delta) / (rho + dc.y) : -1.0;
+            if (s < minStep) {
+                stalled = true;
+                break;
+            }
+            if (cones == 0) break;
+            --cones;
             float next = min(t + s, 1.0);
             if ((CONE_RELAXED || next >= 1.0) && gapAt(entry, stepUV, next) <= 0.0) {
                 tAbove = t;
@@ -201,8 +216,9 @@ void coneSteps(vec2 entry, vec2 stepUV, int fallback, out float tAbove, out floa
                 return;
             }
             t = next;
-            continue;
         }
+        if (!stalled || cells == 0) break;
+        --cells;
         // The ray's local direction (the curved ray's tangent; the straight ray itself on planes).
         vec2 duv = stepUV + (2.0 * t) * g_rayCurveUV;
         float dz = 1.0 - (2.0 * t) * g_rayBend;
@@ -212,6 +228,7 @@ void coneSteps(vec2 entry, vec2 stepUV, int fallback, out float tAbove, out floa
             return;
         }
         t += dtExit;
+        if (t >= 1.0) break;
     }
     float dt = (1.0 - t) / float(fallback);
     tAbove = t;

@@ -320,7 +320,7 @@ int runLightsBench(const std::string& size, int frames, const std::string& jsonP
     HorizonMapOptions ho;
     ho.tiling = lit.render.tiling;
     scene.renderer.setHorizonMap(horizonMapFor(scene.model.depth, ho, ConeCache::defaultFolder()));
-    const Method methods[] = {Method::Relief, Method::Interval, Method::Cone};
+    const Method methods[] = {Method::Relief, Method::Interval, Method::Cone, Method::ConeConservative};
     const ShadowMethod shadowMethods[] = {ShadowMethod::March, ShadowMethod::Horizon};
     auto column = [](Method m, ShadowMethod sm) {
         return std::string(methodName(m)) + (sm == ShadowMethod::Horizon ? "+hz" : "");

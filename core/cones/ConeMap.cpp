@@ -39,12 +39,11 @@ std::uint64_t hashDepth(const Image& depth) {
 namespace {
 
 constexpr double kHalfPi = 1.57079632679489661923;
-constexpr double kQuarterPi = 0.78539816339744830962;
 // Refinement of a cell: a box stops when its lower bound is within this share of the ratio at
-// its centre, or at these depths (1/64 of a cell; polar boxes: 1/128 of the quadrant's angle).
-constexpr double kTightness = 0.01;
-constexpr int kMaxDepthBox = 6;
-constexpr int kMaxDepthPolar = 7;
+// its centre, or at these depths (1/32 of a cell; polar boxes: 1/64 of the quadrant's angle).
+constexpr double kTightness = 0.03;
+constexpr int kMaxDepthBox = 5;
+constexpr int kMaxDepthPolar = 6;
 // The relaxed cones' start square: the texel's square widened by 1/64 texel, against the
 // rounding of the position a shader computes the texel from.
 constexpr double kSquareHalfWidth = 0.5 + 1.0 / 64.0;
@@ -113,6 +112,14 @@ public:
     bool tiling_;
     std::vector<Bounds> cells_;
     std::vector<Patch> patches_;
+};
+
+// Where the previous texel's cone was narrowest (grid units): a good first guess for its
+// neighbour, whose ratio there bounds the search from the start (ConeSolver::fast).
+struct Hint {
+    bool valid = false;
+    double x = 0, y = 0;
+    void set(double px, double py) { valid = true, x = px, y = py; }
 };
 
 // The apex of one texel: its centre (grid units) and depth.
@@ -185,7 +192,7 @@ public:
     // the kind computed, the largest along the path (so a box's bound never falls below its
     // parent's and pruning against the current c cannot change the result).
     double refineBox(const Patch& p, double ox, double oy, double u0, double u1, double w0, double w1, int depth,
-                     double parent, double parentC, double c, const Apex& a) const {
+                     double parent, double parentC, double c, const Apex& a, Hint* hint) const {
         Bounds b;
         b.dmin = std::min(std::min(p.at(u0, w0), p.at(u1, w0)), std::min(p.at(u0, w1), p.at(u1, w1)));
         const double B = p.B(), C = p.C(), D = p.D();
@@ -195,12 +202,14 @@ public:
         const double bound = relaxed_ ? std::max(parent, boxBound(b, ox + u0, ox + u1, oy + w0, oy + w1, a, true)) : boundC;
         if (bound >= c) return c;
         const double um = 0.5 * (u0 + u1), wm = 0.5 * (w0 + w1);
-        if (depth >= kMaxDepthBox || boundC >= (1.0 - kTightness) * pointRatio(p, um, wm, ox + um, oy + wm, a, false, false))
-            return std::min(c, bound);
-        c = refineBox(p, ox, oy, u0, um, w0, wm, depth + 1, bound, boundC, c, a);
-        c = refineBox(p, ox, oy, um, u1, w0, wm, depth + 1, bound, boundC, c, a);
-        c = refineBox(p, ox, oy, u0, um, wm, w1, depth + 1, bound, boundC, c, a);
-        c = refineBox(p, ox, oy, um, u1, wm, w1, depth + 1, bound, boundC, c, a);
+        if (depth >= kMaxDepthBox || boundC >= (1.0 - kTightness) * pointRatio(p, um, wm, ox + um, oy + wm, a, false, false)) {
+            if (hint) hint->set(ox + um, oy + wm);
+            return bound;  // < c
+        }
+        c = refineBox(p, ox, oy, u0, um, w0, wm, depth + 1, bound, boundC, c, a, hint);
+        c = refineBox(p, ox, oy, um, u1, w0, wm, depth + 1, bound, boundC, c, a, hint);
+        c = refineBox(p, ox, oy, u0, um, wm, w1, depth + 1, bound, boundC, c, a, hint);
+        c = refineBox(p, ox, oy, um, u1, wm, w1, depth + 1, bound, boundC, c, a, hint);
         return c;
     }
 
@@ -213,13 +222,27 @@ public:
         double sx, sy;  // local axis directions in the grid
     };
 
-    double refinePolar(const ApexCell& cell, double t0, double t1, double r0, double r1, int depth, double parent,
-                       double parentC, double c, const Apex& a) const {
+    // Angles in steps of (π/2)/2^kMaxDepthPolar, their cosines and sines from a table.
+    static constexpr int kAngleSteps = 1 << kMaxDepthPolar;
+    struct AngleTable {
+        double cosine[kAngleSteps + 1], sine[kAngleSteps + 1];
+        AngleTable() {
+            for (int k = 0; k <= kAngleSteps; ++k) cosine[k] = std::cos(k * kHalfPi / kAngleSteps), sine[k] = std::sin(k * kHalfPi / kAngleSteps);
+        }
+    };
+    static const AngleTable& angles() {
+        static const AngleTable table;
+        return table;
+    }
+
+    double refinePolar(const ApexCell& cell, int k0, int k1, double r0, double r1, int depth, double parent,
+                       double parentC, double c, const Apex& a, Hint* hint) const {
         const Patch& p = cell.local;
-        const double c0 = std::cos(t0), c1 = std::cos(t1), s0 = std::sin(t0), s1 = std::sin(t1);
+        const AngleTable& at = angles();
+        const double c0 = at.cosine[k0], c1 = at.cosine[k1], s0 = at.sine[k0], s1 = at.sine[k1];
         double boundC = INFINITY, bound = INFINITY;
-        const bool straddles = t0 <= kQuarterPi && kQuarterPi <= t1;
-        const double nearest = straddles ? std::cos(kQuarterPi) : std::min(std::max(c0, s0), std::max(c1, s1));
+        const bool straddles = 2 * k0 <= kAngleSteps && kAngleSteps <= 2 * k1;
+        const double nearest = straddles ? at.cosine[kAngleSteps / 2] : std::min(std::max(c0, s0), std::max(c1, s1));
         if (r0 * nearest <= 1.0) {  // some of the box lies in the cell
             const double gu = p.B(), gv = p.C(), Dl = p.D();
             const double csLo = std::min(c0 * s0, c1 * s1), csHi = straddles ? 0.5 : std::max(c0 * s0, c1 * s1);
@@ -241,32 +264,36 @@ public:
         boundC = std::max(parentC, boundC);
         bound = relaxed_ ? std::max(parent, bound) : boundC;
         if (bound >= c) return c;
-        const double tm = 0.5 * (t0 + t1), rm = 0.5 * (r0 + r1);
+        const int km = (k0 + k1) / 2;
+        const double rm = 0.5 * (r0 + r1);
         double sample = INFINITY;
-        const double um = rm * std::cos(tm), wm = rm * std::sin(tm);
+        const double um = rm * at.cosine[km], wm = rm * at.sine[km];
         if (um <= 1.0 && wm <= 1.0 && rm > 0.0) sample = pointRatio(p, um, wm, um, wm, Apex{0.0, 0.0, a.dk, a.i, a.j}, false, false);
-        if (depth >= kMaxDepthPolar || boundC >= (1.0 - kTightness) * sample) return std::min(c, bound);
-        c = refinePolar(cell, t0, tm, r0, rm, depth + 1, bound, boundC, c, a);
-        c = refinePolar(cell, tm, t1, r0, rm, depth + 1, bound, boundC, c, a);
-        c = refinePolar(cell, t0, tm, rm, r1, depth + 1, bound, boundC, c, a);
-        c = refinePolar(cell, tm, t1, rm, r1, depth + 1, bound, boundC, c, a);
+        if (depth >= kMaxDepthPolar || boundC >= (1.0 - kTightness) * sample) {
+            if (hint) hint->set(a.px + cell.sx * std::min(um, 1.0), a.py + cell.sy * std::min(wm, 1.0));
+            return bound;  // < c
+        }
+        c = refinePolar(cell, k0, km, r0, rm, depth + 1, bound, boundC, c, a, hint);
+        c = refinePolar(cell, km, k1, r0, rm, depth + 1, bound, boundC, c, a, hint);
+        c = refinePolar(cell, k0, km, rm, r1, depth + 1, bound, boundC, c, a, hint);
+        c = refinePolar(cell, km, k1, rm, r1, depth + 1, bound, boundC, c, a, hint);
         return c;
     }
 
     // Cell (a, b) in storage indices shifted by (sx, sy) grid units: its contribution to c.
-    double cellRatio(int ca, int cb, int sx, int sy, double c, const Apex& a) const {
+    double cellRatio(int ca, int cb, int sx, int sy, double c, const Apex& a, Hint* hint = nullptr) const {
         const double ox = ca - cells_.off_ + sx, oy = cb - cells_.off_ + sy;
         const std::size_t idx = std::size_t(cb) * cells_.cw_ + ca;
         const double root = boxBound(cells_.cells_[idx], ox, ox + 1, oy, oy + 1, a);
         if (root >= c) return c;
         const double rootC = relaxed_ ? boxBound(cells_.cells_[idx], ox, ox + 1, oy, oy + 1, a, false) : root;
         const bool atApex = (ox == a.px || ox + 1 == a.px) && (oy == a.py || oy + 1 == a.py);
-        if (!atApex) return refineBox(cells_.patches_[idx], ox, oy, 0.0, 1.0, 0.0, 1.0, 0, root, rootC, c, a);
+        if (!atApex) return refineBox(cells_.patches_[idx], ox, oy, 0.0, 1.0, 0.0, 1.0, 0, root, rootC, c, a, hint);
         // The apex is one of this cell's corners: the local frame puts it at the origin.
         const double ax = ox == a.px ? 1.0 : -1.0, ay = oy == a.py ? 1.0 : -1.0;
         const int ix = a.i, jy = a.j, nx = a.i + int(ax), ny = a.j + int(ay);
         ApexCell cell{{cells_.texel(ix, jy), cells_.texel(nx, jy), cells_.texel(ix, ny), cells_.texel(nx, ny)}, ax, ay};
-        return refinePolar(cell, 0.0, kHalfPi, 0.0, std::sqrt(2.0), 0, root, rootC, c, a);
+        return refinePolar(cell, 0, kAngleSteps, 0.0, std::sqrt(2.0), 0, root, rootC, c, a, hint);
     }
 
     // Reference: every cell, every needed periodic image.
@@ -334,9 +361,34 @@ public:
 
     const std::vector<Bounds>& level(int l) const { return l == 0 ? cells_.cells_ : levels_[std::size_t(l) - 1]; }
 
-    double fast(int i, int j) const {
+    // The ratio of the definition at grid point (x, y) seen from apex a (+inf when the point does
+    // not constrain or lies outside the cells).
+    double ratioAt(double x, double y, const Apex& a) const {
+        const double X = std::floor(x), Y = std::floor(y);
+        int ca = int(X) + cells_.off_, cb = int(Y) + cells_.off_;
+        if (cells_.tiling_) {
+            ca = ((ca % cells_.cw_) + cells_.cw_) % cells_.cw_;
+            cb = ((cb % cells_.ch_) + cells_.ch_) % cells_.ch_;
+        } else if (ca < 0 || cb < 0 || ca >= cells_.cw_ || cb >= cells_.ch_) {
+            return INFINITY;
+        }
+        if (x == a.px && y == a.py) return INFINITY;
+        return pointRatio(cells_.patches_[std::size_t(cb) * cells_.cw_ + ca], x - X, y - Y, x, y, a, false);
+    }
+
+    // `hint` (may be null): in, where the neighbour's cone was narrowest; out, where this one's
+    // is. The ratio there is an upper bound of this texel's ratio, and slightly above it the
+    // search starts: every leaf that can lower the cone lies below it (its box holds a point no
+    // wider), so the result is the same as without the hint, bit for bit.
+    double fast(int i, int j, Hint* hint = nullptr) const {
         const Apex a = apex(i, j);
         double c = o_.maxRatio;
+        double seeded = INFINITY;
+        if (hint && hint->valid) {
+            const double u = ratioAt(hint->x, hint->y, a);
+            if (std::isfinite(u)) c = seeded = std::min(c, u * (1.0 + 1e-6) + 1e-12);
+        }
+        if (hint) hint->valid = false;
         struct Node {
             int level, x, y;
             double bound;
@@ -351,7 +403,7 @@ public:
                 stack.pop_back();
                 if (n.bound >= c) continue;
                 if (n.level == 0) {
-                    c = std::min(c, cellRatio(n.x, n.y, sx, sy, c, a));
+                    c = std::min(c, cellRatio(n.x, n.y, sx, sy, c, a, hint));
                     continue;
                 }
                 // Children, pushed farthest first so the nearest is explored first.
@@ -376,6 +428,9 @@ public:
                 for (int k = 0; k < count; ++k) stack.push_back(kids[k]);
             }
         });
+        // No leaf below the seed cannot happen (its own leaf is below it); should rounding ever
+        // say otherwise, search again from the cap.
+        if (c == seeded) return fast(i, j, nullptr);
         return c;
     }
 
@@ -434,6 +489,7 @@ Image computeConeMap(const Image& depth, const ConeMapOptions& o, Progress* prog
     auto work = [&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, depth.height, 1), [&](const tbb::blocked_range<int>& rows) {
             for (int j = rows.begin(); j != rows.end(); ++j) {
+                Hint hint;  // carried along the row
                 for (int i = 0; i < depth.width; ++i) {
                     // Poll often: cancel must take effect within 100 ms even on slow rows.
                     if ((i & 63) == 0) {
@@ -443,7 +499,7 @@ Image computeConeMap(const Image& depth, const ConeMapOptions& o, Progress* prog
                             return;
                         }
                     }
-                    out.at(i, j) = float(solver.fast(i, j));
+                    out.at(i, j) = float(solver.fast(i, j, &hint));
                 }
                 const int done = ++rowsDone;
                 if (progress) {

@@ -28,10 +28,10 @@
 //
 // Computation: the infimum over each cell is bounded from below by branch and bound over
 // sub-boxes of the cell (polar boxes in the four cells around the apex, where the ratio tends
-// to the inverse slope), each box refined until its lower bound is within 1% of the ratio at
-// its centre or it is 1/64 of a cell. The stored value is the smallest of these lower bounds:
-// never wider than the definition, and within about 1% of it (ALGORITHMS.md §4 has the
-// measured widths against a dense sampling of the definitions).
+// to the inverse slope), each box refined until its lower bound is within 3% of the ratio at
+// its centre or it is 1/32 of a cell. The stored value is the smallest of these lower bounds:
+// never wider than the definition, and close to it (ALGORITHMS.md §4.5 has the measured widths
+// against a dense sampling of the definitions).
 #include "core/image/Image.hpp"
 #include "core/Progress.hpp"
 

@@ -40,7 +40,7 @@ struct StepCounts {
     int binary = 8;
     int secant = 2;
     int iterations = 4;  // iterative parallax
-    int cone = 24;       // cone loop iterations (cone steps and exact cells; most rays stop far sooner)
+    int cone = 16;       // cone steps (besides up to coneExactCells exact cell tests, ReliefSearch.hpp)
     bool operator==(const StepCounts&) const = default;
 };
 inline constexpr int maxStepCount = limits::maxStepCount;

@@ -61,7 +61,8 @@ void ReliefSearch::coneStepsFor(const ReliefRay& r, const StepCounts& steps, boo
     double t = 0.0;
     tAbove = 0.0;
     tInside = 1.0;
-    for (int i = 0; i < steps.cone; ++i) {
+    int cones = steps.cone, cells = coneExactCells;
+    while (true) {
         const double u = r.u0 + t * r.du, v = r.v0 + t * r.dv;
         // The texel the ray is over, its centre, and the ray's distance from the apex's axis.
         const int ti = int(std::floor(u * W)), tk = int(std::floor(v * H));
@@ -70,6 +71,8 @@ void ReliefSearch::coneStepsFor(const ReliefRay& r, const StepCounts& steps, boo
         const double dk = field_.texel(ci, ck), c = cones_ ? cones_->texel(ci, ck) : 0.0;
         const double s = rho + c > 0.0 ? (c * (dk - t) - delta) / (rho + c) : -1.0;
         if (s >= minStep) {
+            if (cones == 0) break;
+            --cones;
             const double next = std::min(t + s, 1.0);
             if (trace) trace->positions.push_back(next), trace->probes.push_back(false);
             // Conservative steps never enter the solid; relaxed ones may, once.
@@ -84,6 +87,8 @@ void ReliefSearch::coneStepsFor(const ReliefRay& r, const StepCounts& steps, boo
         }
         // Close to the surface (or to a texel's corner): the exact intersection with the cell
         // under the ray, up to where it leaves the cell.
+        if (cells == 0) break;
+        --cells;
         double tHit, tExit;
         if (field_.cellHit(r, t, tHit, tExit)) {
             tAbove = tInside = tHit;
@@ -93,6 +98,7 @@ void ReliefSearch::coneStepsFor(const ReliefRay& r, const StepCounts& steps, boo
         }
         if (trace) trace->positions.push_back(tExit), trace->probes.push_back(true);
         t = tExit;
+        if (t >= 1.0) break;
     }
     // The steps ran out above the surface: linear steps on to the end of the volume.
     if (trace) trace->fellBack = true;

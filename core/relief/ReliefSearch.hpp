@@ -31,6 +31,10 @@ struct ConeTrace {
     bool exact = false;             // the loop ended with an exact cell intersection
 };
 
+// The cone loop's exact cell tests per ray (ALGORITHMS.md §3.6), beside its cone steps; the
+// shader's CONE_EXACT_CELLS.
+inline constexpr int coneExactCells = 16;
+
 // `normals` (3 channels, signed) is needed by parallax-slope and parallax-iterative; `cones`
 // (the cone map as a HeightField, read with nearest filtering as the shader does) by the cone
 // methods.

@@ -130,7 +130,7 @@ private slots:
     // One high texel (depth 0) on a floor (depth 1): the conservative cone four texels away
     // along x has its narrowest direction toward the peak itself: the bump around the peak is
     // h = (1 − |a|)(1 − |b|) high at offset (a, b), seen from (4 − a, b) texels away, and
-    // (4 − a)/(1 − a) grows with a; so c = 4/W. The stored value is a lower bound within 1%.
+    // (4 − a)/(1 − a) grows with a; so c = 4/W. The stored value is a lower bound, here within 1%.
     void analyticConservativeRatio() {
         const int W = 15, p = 10, row = 7;
         Image depth(W, W, 1, 1.0f);

@@ -358,7 +358,7 @@ void TestSearch::stepDefaultsFollowTheSpec() {
     QCOMPARE(s.binary, 8);
     QCOMPARE(s.secant, 2);
     QCOMPARE(s.iterations, 4);
-    QCOMPARE(s.cone, 10);  // issue 4: 10 cone steps
+    QCOMPARE(s.cone, 16);  // issue 13: 16 safe cone steps (the seed's 10 were for unsafe cones; ALGORITHMS.md §3.7)
 }
 
 void TestSearch::methodUsesTable_data() {
