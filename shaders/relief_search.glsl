@@ -307,6 +307,11 @@ float searchRay(vec2 entry, vec2 stepUV) {
 // Exact within 4 u_coneSteps cone steps (rays up from the surface start slowly: with u_coneSteps
 // 3% of the demo wall's reached the safety net, with 4x 0.45%) and CONE_EXACT_CELLS cells; then
 // `linearStepsFor` samples of the rest of the way up, the safety net.
+// One loop, a cone step or a cell test per pass: fragments are shaded in groups that run a loop
+// until all of them leave it, and shadow rays of neighbouring fragments stall at different
+// places, so nested loops (runs of cone steps between cell tests, as coneSteps has) left the group
+// waiting in the inner loop for each member's next cell test (on llvmpipe, 128 lights: 7-11% slower on
+// the demo wall and the rock map, 3% faster on the cracks).
 bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
     if (stop <= 0.0) return false;  // nothing of the ray lies before the stop
     vec2 fsize = vec2(textureSize(u_cone, 0));
@@ -316,33 +321,32 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
     float t = stop;
     int cones = 4 * u_coneSteps, cells = CONE_EXACT_CELLS;
     while (true) {
-        vec2 uv;
-        while (true) {
-            uv = entry + t * stepUV;
-            vec2 P, dir = -stepUV;  // up the ray, per unit t
-            if (u_tiling) {
-                P = floor(uv * fsize);
-                P -= fsize * floor(P * invSize);
-                P += fract(uv * fsize);
-            } else {
-                P = clamp(uv, lo, hi) * fsize;
-                // Beyond the edge and moving away from it: the projection stays on the edge.
-                dir = mix(dir, vec2(0.0), bvec2(uv.x > hi.x ? dir.x > 0.0 : (uv.x < lo.x && dir.x < 0.0),
-                                                uv.y > hi.y ? dir.y > 0.0 : (uv.y < lo.y && dir.y < 0.0)));
-            }
-            vec2 kc = min(floor(P), fsize - 1.0);
-            float delta = length(P - kc - 0.5) * invW;
-            float rho = length(vec2(dir.x, dir.y * u_aspect));
-            vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
-            ++g_fetches;
-            float room = dc.y * (dc.x - t) - delta;
-            if (room > 0.0 && rho <= dc.y) return false;  // the rest of the way up lies in this cone
-            float s = room / (rho - dc.y);
-            // Steps under 1/8 texel of travel (1/1024 of the depth for steep rays) go to a cell test.
-            if (room <= 0.0 || s * max(rho * fsize.x, 128.0) < 0.125 || cones == 0) break;
+        vec2 uv = entry + t * stepUV;
+        vec2 P, dir = -stepUV;  // up the ray, per unit t
+        if (u_tiling) {
+            P = floor(uv * fsize);
+            P -= fsize * floor(P * invSize);
+            P += fract(uv * fsize);
+        } else {
+            P = clamp(uv, lo, hi) * fsize;
+            // Beyond the edge and moving away from it: the projection stays on the edge.
+            dir = mix(dir, vec2(0.0), bvec2(uv.x > hi.x ? dir.x > 0.0 : (uv.x < lo.x && dir.x < 0.0),
+                                            uv.y > hi.y ? dir.y > 0.0 : (uv.y < lo.y && dir.y < 0.0)));
+        }
+        vec2 kc = min(floor(P), fsize - 1.0);
+        float delta = length(P - kc - 0.5) * invW;
+        float rho = length(vec2(dir.x, dir.y * u_aspect));
+        vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
+        ++g_fetches;
+        float room = dc.y * (dc.x - t) - delta;
+        if (room > 0.0 && rho <= dc.y) return false;  // the rest of the way up lies in this cone
+        float s = room / (rho - dc.y);
+        // Steps under 1/8 texel of travel (1/1024 of the depth for steep rays) go to a cell test.
+        if (room > 0.0 && s * max(rho * fsize.x, 128.0) >= 0.125 && cones > 0) {
             --cones;
             t -= s;
             if (t <= 0.0) return false;
+            continue;
         }
         if (cells == 0) break;
         --cells;
