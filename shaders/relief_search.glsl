@@ -318,31 +318,40 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
     vec2 invSize = 1.0 / fsize;
     float invW = invSize.x;
     vec2 lo = 0.5 * invSize, hi = 1.0 - 0.5 * invSize;
+    // Per ray: the upward direction in texels per unit t, its inverse, the cell-choice sides.
+    vec2 dP = -stepUV * fsize;
+    vec2 invdP = vec2(dP.x != 0.0 ? 1.0 / dP.x : 1e30, dP.y != 0.0 ? 1.0 / dP.y : 1e30);
+    bvec2 forward = greaterThan(dP, vec2(0.0));
+    float rho0 = length(vec2(stepUV.x, stepUV.y * u_aspect));
+    float minTravel = 0.125 / max(rho0 * fsize.x, 128.0);
     float t = stop;
     int cones = 4 * u_coneSteps, cells = CONE_EXACT_CELLS;
     while (true) {
         vec2 uv = entry + t * stepUV;
-        vec2 P, dir = -stepUV;  // up the ray, per unit t
+        vec2 P;
+        float rho = rho0;
         if (u_tiling) {
             P = floor(uv * fsize);
             P -= fsize * floor(P * invSize);
             P += fract(uv * fsize);
         } else {
             P = clamp(uv, lo, hi) * fsize;
-            // Beyond the edge and moving away from it: the projection stays on the edge.
-            dir = mix(dir, vec2(0.0), bvec2(uv.x > hi.x ? dir.x > 0.0 : (uv.x < lo.x && dir.x < 0.0),
-                                            uv.y > hi.y ? dir.y > 0.0 : (uv.y < lo.y && dir.y < 0.0)));
+            vec2 dir = -stepUV;
+            bvec2 away = bvec2(uv.x > hi.x ? dir.x > 0.0 : (uv.x < lo.x && dir.x < 0.0),
+                               uv.y > hi.y ? dir.y > 0.0 : (uv.y < lo.y && dir.y < 0.0));
+            if (any(away)) {
+                dir = mix(dir, vec2(0.0), away);
+                rho = length(vec2(dir.x, dir.y * u_aspect));
+            }
         }
         vec2 kc = min(floor(P), fsize - 1.0);
         float delta = length(P - kc - 0.5) * invW;
-        float rho = length(vec2(dir.x, dir.y * u_aspect));
         vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
         ++g_fetches;
         float room = dc.y * (dc.x - t) - delta;
         if (room > 0.0 && rho <= dc.y) return false;  // the rest of the way up lies in this cone
         float s = room / (rho - dc.y);
-        // Steps under 1/8 texel of travel (1/1024 of the depth for steep rays) go to a cell test.
-        if (room > 0.0 && s * max(rho * fsize.x, 128.0) >= 0.125 && cones > 0) {
+        if (room > 0.0 && s >= minTravel && cones > 0) {
             --cones;
             t -= s;
             if (t <= 0.0) return false;
@@ -350,8 +359,33 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
         }
         if (cells == 0) break;
         --cells;
-        float dtHit, dtExit;
-        if (cellHit(uv, -stepUV, t, -1.0, t, dtHit, dtExit)) return true;
+        // The exact cell test (cellHit) for the ray going up: z = t - s, dz = -1.
+        vec2 Pc = uv * fsize - 0.5;
+        vec2 cell = mix(ceil(Pc) - 1.0, floor(Pc), forward);
+        vec2 ends = mix(cell, cell + 1.0, forward);
+        vec2 e = (ends - Pc) * invdP;
+        float dtExit = max(0.0, min(min(e.x, e.y), t));
+        vec4 g = textureGather(u_depth, (cell + 1.0) * invSize, 0);
+        ++g_fetches;
+        float A = g.w, B = g.z - g.w, C = g.x - g.w, D = g.w - g.z - g.x + g.y;
+        vec2 a = Pc - cell;
+        float c0 = A + B * a.x + C * a.y + D * a.x * a.y - t;
+        if (c0 <= 0.0) return true;
+        float c1 = B * dP.x + C * dP.y + D * (a.x * dP.y + dP.x * a.y) + 1.0;
+        float c2 = D * dP.x * dP.y;
+        float root = -1.0;
+        if (abs(c2) <= 1e-7 * max(abs(c1), abs(c0))) {
+            if (c1 < 0.0) root = -c0 / c1;
+        } else {
+            float disc = c1 * c1 - 4.0 * c2 * c0;
+            if (disc >= 0.0) {
+                float q = -0.5 * (c1 + (c1 >= 0.0 ? sqrt(disc) : -sqrt(disc)));
+                float r0 = q / c2, r1 = q != 0.0 ? c0 / q : r0;
+                float rlo = min(r0, r1), rhi = max(r0, r1);
+                root = rlo >= 0.0 ? rlo : rhi;
+            }
+        }
+        if (root >= 0.0 && root <= dtExit) return true;
         t -= dtExit;
         if (t <= 0.0) return false;
     }
