@@ -127,6 +127,24 @@ float secantRefine(vec2 entry, vec2 stepUV, float ta, float tb) {
     return t;
 }
 
+// The smallest root s ≥ 0 of c2 s² + c1 s + c0 with c0 > 0 (the ray starts above the patch), or
+// −1 when there is none; c2 negligible against the other terms: the linear equation.
+float firstRoot(float c0, float c1, float c2) {
+    float root = -1.0;
+    if (abs(c2) <= 1e-7 * max(abs(c1), abs(c0))) {
+        if (c1 < 0.0) root = -c0 / c1;
+    } else {
+        float disc = c1 * c1 - 4.0 * c2 * c0;
+        if (disc >= 0.0) {
+            float q = -0.5 * (c1 + (c1 >= 0.0 ? sqrt(disc) : -sqrt(disc)));
+            float r0 = q / c2, r1 = q != 0.0 ? c0 / q : r0;
+            float lo = min(r0, r1), hi = max(r0, r1);
+            root = lo >= 0.0 ? lo : hi;
+        }
+    }
+    return root;
+}
+
 // The exact intersection in one cell (between four texel centres, read with one gather) of the
 // ray through the point uv at depth z, moving duv and dz per unit t: true with the first hit
 // dtHit ahead (in t), else false with dtExit where the ray leaves the cell (capped at dtMax).
@@ -148,19 +166,7 @@ bool cellHit(vec2 uv, vec2 duv, float z, float dz, float dtMax, out float dtHit,
     float c2 = D * dP.x * dP.y;
     dtHit = 0.0;
     if (c0 <= 0.0) return true;
-    // The smallest root in [0, dtExit] of c2 s² + c1 s + c0 (c0 > 0).
-    float root = -1.0;
-    if (abs(c2) <= 1e-7 * max(abs(c1), abs(c0))) {
-        if (c1 < 0.0) root = -c0 / c1;
-    } else {
-        float disc = c1 * c1 - 4.0 * c2 * c0;
-        if (disc >= 0.0) {
-            float q = -0.5 * (c1 + (c1 >= 0.0 ? sqrt(disc) : -sqrt(disc)));
-            float r0 = q / c2, r1 = q != 0.0 ? c0 / q : r0;
-            float lo = min(r0, r1), hi = max(r0, r1);
-            root = lo >= 0.0 ? lo : hi;
-        }
-    }
+    float root = firstRoot(c0, c1, c2);
     if (root >= 0.0 && root <= dtExit) {
         dtHit = root;
         return true;
@@ -373,18 +379,7 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
         if (c0 <= 0.0) return true;
         float c1 = B * dP.x + C * dP.y + D * (a.x * dP.y + dP.x * a.y) + 1.0;
         float c2 = D * dP.x * dP.y;
-        float root = -1.0;
-        if (abs(c2) <= 1e-7 * max(abs(c1), abs(c0))) {
-            if (c1 < 0.0) root = -c0 / c1;
-        } else {
-            float disc = c1 * c1 - 4.0 * c2 * c0;
-            if (disc >= 0.0) {
-                float q = -0.5 * (c1 + (c1 >= 0.0 ? sqrt(disc) : -sqrt(disc)));
-                float r0 = q / c2, r1 = q != 0.0 ? c0 / q : r0;
-                float rlo = min(r0, r1), rhi = max(r0, r1);
-                root = rlo >= 0.0 ? rlo : rhi;
-            }
-        }
+        float root = firstRoot(c0, c1, c2);
         if (root >= 0.0 && root <= dtExit) return true;
         t -= dtExit;
         if (t <= 0.0) return false;
