@@ -13,6 +13,10 @@
 #include <memory>
 #include <string>
 
+namespace relievo {
+class MaxMipPyramid;  // core/relief/MaxMip.hpp
+}
+
 namespace relievo::render {
 
 using ProcLoader = void* (*)(const char* name);
@@ -30,6 +34,9 @@ struct SceneTextures {
     Image color;
     Image cone;  // optional cone ratios (1 channel), for the cone methods
     ConeKind coneKind = ConeKind::Relaxed;
+    // Optional: the depth's minimum-depth pyramid (method maxmip), built beforehand (the studio
+    // builds it in the scene's background job); without it the renderer builds it.
+    std::shared_ptr<const MaxMipPyramid> maxmip;
     SceneTextures() = default;
     SceneTextures(Image d, Image n, Image c = {}, Image cones = {}, ConeKind kind = ConeKind::Relaxed)
         : depth(std::move(d)), normals(std::move(n)), color(std::move(c)), cone(std::move(cones)), coneKind(kind) {}
@@ -67,6 +74,16 @@ public:
 
     void setScene(const SceneTextures& scene);
     bool hasScene() const;
+    // The same in steps, for a caller that must not wait (the studio's view: a 4096² scene is
+    // hundreds of megabytes of uploads and mip levels): beginScene() keeps `scene` and creates the
+    // textures; each continueScene() uploads for about `budgetMs` (at least one band of rows or
+    // one mip chain) and returns true once the scene is in, which then is as after setScene().
+    // Until then the previous scene, if any, stays as it was. A new beginScene() drops an
+    // unfinished one; setScene() = beginScene() and continueScene() with no budget.
+    void beginScene(std::shared_ptr<const SceneTextures> scene);
+    bool continueScene(double budgetMs);
+    bool sceneUploading() const;
+    double sceneUploadFraction() const;  // of the upload in progress (bytes), 0..1
     // The macrostructure (docs/ALGORITHMS.md §7): a mesh with its tangent frames and uv-to-world
     // scale, and for a geometry image its hole mask (1 channel at the maps' size, row 0 at the
     // top; below 0.5 = no surface: a relief hit there is a silhouette). Null (the default): the
@@ -80,6 +97,12 @@ public:
     // map is safe for every cone method, merely slower).
     void setConeMap(const Image& cone, ConeKind kind = ConeKind::Relaxed);
     bool hasConeMap(ConeKind kind) const;
+    // The same in steps (as beginScene): beginConeMap() keeps `cone` (null or empty: the kind's
+    // map is removed at once); each continueConeMap() uploads bands of rows for about
+    // `budgetMs` and returns true once the map is in (or when none is under way). Meanwhile
+    // the kind's previous map, if any, stays. setScene() drops an unfinished one.
+    void beginConeMap(std::shared_ptr<const Image> cone, ConeKind kind);
+    bool continueConeMap(ConeKind kind, double budgetMs);
     // The horizon map of the scene's depth (HorizonMap.hpp; e.g. when its background job lands);
     // empty removes it. Light sets with ShadowMethod::Horizon read it; without one they march.
     // setScene() removes it. Restart progressive pictures after it.

@@ -3,6 +3,7 @@
 // uploads, passes, the one-shot frame) and RendererProgressive.cpp (the progressive frames:
 // light order, batches, tiles, the cost model and the preview). Not installed, not for ui/.
 #include "render/Renderer.hpp"
+
 #include "core/Error.hpp"
 #include "core/geometry/Tangents.hpp"
 #include "core/lighting/LightSet.hpp"
@@ -13,6 +14,7 @@
 #include "render/MeshBuffers.hpp"
 #include "render/ShaderInterface.hpp"
 #include "render/ShaderLibrary.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -20,6 +22,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -28,8 +32,6 @@
 #include <glm/matrix.hpp>
 #include <utility>
 #include <vector>
-#include <map>
-#include <memory>
 
 namespace relievo::render {
 
@@ -105,6 +107,7 @@ inline double maxLightLuminance(const LightSet& set) {
 }  // namespace renderer_detail
 
 struct Renderer::Impl {
+    using Clock = std::chrono::steady_clock;
     // Declared first, destroyed last: every GL owner below points at it.
     std::shared_ptr<GlContext> context;
     bool ready = false;
@@ -117,7 +120,29 @@ struct Renderer::Impl {
     double planeAspect = -1.0;              // the aspect of the plane in `mesh` (< 0: not the plane)
     GlTexture depthTex, normalTex, colorTex;
     GlTexture coneTex[2];  // relaxed, conservative: (depth, cone ratio) per texel
-    Image sceneDepth;      // the depth map of the scene, for the cone textures
+    // The depth map of the scene, for the cone textures: the scene itself when the renderer
+    // holds it (beginScene), else a copy (setScene, whose caller keeps the scene).
+    std::shared_ptr<const SceneTextures> sceneHold;
+    Image sceneDepthCopy;
+    const Image& sceneDepth() const { return sceneHold ? sceneHold->depth : sceneDepthCopy; }
+    // A scene being uploaded in steps (beginScene, continueScene).
+    struct SceneUpload {
+        std::shared_ptr<const SceneTextures> scene;
+        bool held = true;  // false: setScene's caller holds the scene (the depth is copied at the end)
+        std::shared_ptr<const MaxMipPyramid> pyramid;
+        GlTexture depth, maxmip, normal, color;
+        int step = 0;            // the texture or mip chain being uploaded (continueScene's list)
+        int level = 0, row = 0;  // where in it
+        double done = 0.0, total = 0.0;  // bytes
+    };
+    std::optional<SceneUpload> upload;
+    // A cone map being uploaded in steps (beginConeMap, continueConeMap), per kind.
+    struct ConeUpload {
+        std::shared_ptr<const Image> cone;
+        GlTexture tex;  // made in the first step
+        int row = 0;
+    };
+    std::optional<ConeUpload> coneUpload[2];
     // The minimum-depth pyramid of the depth map (method maxmip): one R32F texture whose GL mip
     // level L is pyramid level L (level 0 padded to powers of two, so every halving is exact).
     GlTexture maxmipTex;
@@ -203,6 +228,11 @@ struct Renderer::Impl {
 
     // `levels` > 1: a mip chain generated from the image.
     GlTexture uploadTexture(const Image& img, GLenum internalFormat, int levels = 1);
+    // Image rows [row, ...) into level 0 of `tex` (rows top first, GL's row 0 at the bottom),
+    // 16 at a time until `deadline`; true when every row is in.
+    bool uploadRows(const GlTexture& tex, const Image& img, int& row, Clock::time_point deadline);
+    // The scene upload's finish: its textures become the scene (setScene's effects).
+    void finishScene(Renderer& r);
 
     void ensureFramebuffer(int w, int h);
 
@@ -262,7 +292,6 @@ struct Renderer::Impl {
     void backgroundBinding(bool environmentBackground, GLuint unused);
 
     // --- Progressive frames (ARCHITECTURE.md, "Progressive frames") ---
-    using Clock = std::chrono::steady_clock;
     static double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
     ProgressiveKey progressiveKey(const RenderSettings& s, int w, int h) const;

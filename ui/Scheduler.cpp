@@ -1,6 +1,7 @@
 #include "ui/Scheduler.hpp"
 
 #include "core/cones/ConeMapFile.hpp"
+#include "core/relief/MaxMip.hpp"
 #include "ui/Document.hpp"
 #include "ui/JobManager.hpp"
 #include "ui/StatusText.hpp"
@@ -221,9 +222,13 @@ void Scheduler::update() {
                   auto s = std::make_shared<SceneProduct>();
                   s->key = nk;
                   Image normals = scene::buildNormals(model->model, nk, &pr);
-                  // Copies on the pool: the model stays shared with the cone jobs.
-                  s->textures = std::make_shared<const render::SceneTextures>(model->model.depth, std::move(normals),
-                                                                              model->model.color);
+                  // Copies on the pool: the model stays shared with the cone jobs. The maxmip
+                  // pyramid is built here too, so that the view only uploads it.
+                  auto textures = std::make_shared<render::SceneTextures>(model->model.depth, std::move(normals),
+                                                                          model->model.color);
+                  if (pr.cancelled()) throw Cancelled();
+                  textures->maxmip = std::make_shared<const MaxMipPyramid>(textures->depth);
+                  s->textures = std::move(textures);
                   return std::shared_ptr<const SceneProduct>(std::move(s));
               },
               [this] { emit sceneChanged(); });

@@ -289,15 +289,34 @@ void Viewport::paintGL() {
     overlay->setGeometry(rect());
     if (!glOk_) return;
     try {
+        // A new scene goes in over several paints (a 4096² one is hundreds of megabytes of
+        // uploads); meanwhile the previous model is drawn as it was, or "Loading… n %" shown.
+        bool sceneComing = false;
         if (pendingScene_) {
-            renderer_->setScene(*pendingScene_);  // clears the renderer's cone maps
-            renderer_->restartProgressive();
-            pendingScene_.reset();
-            hasScene_ = true;
-            conesPending_[0] = conesPending_[1] = true;
-            horizonPending_ = true;  // setScene() removed it too
+            if (uploadingScene_ != pendingScene_) {
+                renderer_->beginScene(pendingScene_);
+                uploadingScene_ = pendingScene_;
+            }
+            if (renderer_->continueScene(finishPicture ? std::numeric_limits<double>::infinity() : frameBudgetMs)) {
+                // In: as setScene(), which clears the renderer's cone maps and horizon map.
+                renderer_->restartProgressive();
+                pendingScene_.reset();
+                uploadingScene_.reset();
+                hasScene_ = true;
+                conesPending_[0] = conesPending_[1] = true;
+                horizonPending_ = true;
+            } else {
+                sceneComing = true;
+                scheduleNextSlice();
+                if (!hasScene_) {
+                    renderer_->clearTarget(defaultFramebufferObject(), doc_->project().render.background);
+                    overlay->text = tr("Loading… %1 %").arg(int(renderer_->sceneUploadFraction() * 100.0));
+                    overlay->update();
+                    return;
+                }
+            }
         }
-        if (meshPending_) {
+        if (meshPending_ && !sceneComing) {  // the new model's mesh waits for its scene
             renderer_->setMesh(macro_ ? macro_->macro.mesh : nullptr, macro_ ? macro_->macro.holeMask : Image{});
             meshPending_ = false;
         }
@@ -305,15 +324,25 @@ void Viewport::paintGL() {
             render::uploadEnvironment(*renderer_, environment_ ? &environment_->environment : nullptr);
             environmentPending_ = false;
         }
+        bool conesUploading = false;
         for (int k = 0; k < 2; ++k) {
-            if (!conesPending_[k]) continue;
+            if (!conesPending_[k] || sceneComing) continue;
             const ConeKind kind = k == 0 ? ConeKind::Relaxed : ConeKind::Conservative;
             // No restart here: a picture restarts when the cone map its method reads changes
-            // (the progressive key holds that texture), not when the other kind lands.
-            renderer_->setConeMap(cones_[k] ? cones_[k]->product.cone : Image{}, kind);
-            conesPending_[k] = false;
+            // (the progressive key holds that texture), not when the other kind lands. A map goes
+            // in over several paints (a 4096² one is 128 MB); the picture goes on meanwhile.
+            if (uploadingCone_[k] != cones_[k] || !cones_[k]) {
+                renderer_->beginConeMap(cones_[k] ? std::shared_ptr<const Image>(cones_[k], &cones_[k]->product.cone) : nullptr, kind);
+                uploadingCone_[k] = cones_[k];
+            }
+            if (renderer_->continueConeMap(kind, finishPicture ? std::numeric_limits<double>::infinity() : 0.5 * frameBudgetMs)) {
+                conesPending_[k] = false;
+                uploadingCone_[k].reset();
+            } else {
+                conesUploading = true;
+            }
         }
-        if (horizonPending_) {
+        if (horizonPending_ && !sceneComing) {
             // Light sets asking for horizon shadows march without it: a picture begun so is
             // started again with the map (and one begun with it, when it goes).
             const bool had = renderer_->hasHorizonMap();
@@ -418,6 +447,7 @@ void Viewport::paintGL() {
             if (preview && scale < 1.0) text += tr(" at %1%").arg(int(scale * 100));
             if (preview && lightsTotal_ > 0) text += tr(" (SH9, unshadowed)");
         }
+        if (sceneComing) text += tr("\nLoading the new model… %1 %").arg(int(renderer_->sceneUploadFraction() * 100.0));
         if (lightMode_) text += tr("\nLight mode (L): drag to move the light");
         drawLightIndicator(s);
         drawLightMarkers(s, p.probe.markers && s.lighting == LightingMode::LightSet && !p.splitView);
@@ -425,7 +455,7 @@ void Viewport::paintGL() {
         overlay->text = text;
         overlay->heatLegend = s.display == DisplayMode::HitSteps;
         overlay->update();
-        if (!complete && !interacting_) scheduleNextSlice();
+        if ((!complete && !interacting_) || conesUploading) scheduleNextSlice();
         emit frameRendered(lastFrameMs_, scale);
     } catch (const std::exception& e) {
         emit renderError(QString::fromStdString(e.what()));

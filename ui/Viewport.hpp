@@ -114,8 +114,10 @@ private:
     Scheduler* scheduler_;
     std::unique_ptr<render::Renderer> renderer_;
     std::shared_ptr<const render::SceneTextures> scene_, pendingScene_;
+    std::shared_ptr<const render::SceneTextures> uploadingScene_;  // the renderer's beginScene() of it is under way
     std::shared_ptr<const ConeResult> cones_[2];  // by the map's kind
     bool conesPending_[2] = {false, false};
+    std::shared_ptr<const ConeResult> uploadingCone_[2];  // the renderer's beginConeMap() of it is under way
     bool substituting_ = false;
     std::shared_ptr<const EnvironmentProduct> environment_;
     bool environmentPending_ = false;

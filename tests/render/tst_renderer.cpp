@@ -3,6 +3,8 @@
 #include "AnalyticFields.hpp"
 #include "RenderFixture.hpp"
 #include "core/Limits.hpp"
+#include "core/cones/ConeMap.hpp"
+#include "core/image/NormalMap.hpp"
 #include "core/lighting/LightSet.hpp"
 #include "render/GlObjects.hpp"
 
@@ -112,6 +114,66 @@ private slots:
                 }
         QVERIFY(covered > 100);
         gl->renderer().setLightSet({});
+    }
+
+    // A scene and a cone map put in by steps (beginScene / continueScene, beginConeMap /
+    // continueConeMap: the studio's way, a band of rows per call with no budget) render the same
+    // picture, bit for bit, as setScene and setConeMap; until the last step the previous scene
+    // stays, and a new scene drops an unfinished cone upload.
+    void stagedUploadsEqualTheOneCallUploads() {
+        render::Renderer& r = gl->renderer();
+        const int n = 96;
+        Image depth(n, n, 1), color(n, n, 4);
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                depth.at(x, y) = float(0.5 + 0.4 * std::sin(0.21 * x) * std::cos(0.17 * y + 0.3 * x));
+                for (int c = 0; c < 3; ++c) color.at(x, y, c) = float(0.2 + 0.6 * ((x / 8 + y / 8 + c) % 3) / 2.0);
+                color.at(x, y, 3) = 1.0f;
+            }
+        ConeMapOptions co;
+        co.kind = ConeKind::Conservative;
+        const Image cone = computeConeMap(depth, co);
+        render::RenderSettings s;
+        s.method = Method::ConeConservative;
+        s.camera.elevation = 35.0;
+        s.shadows = true;
+        gl->setDepth(depth, 0.075, false, color);
+        r.setConeMap(cone, ConeKind::Conservative);
+        const Frame once = gl->render(s, 64, 64);
+
+        gl->setDepth(Image(48, 32, 1, 0.3f), 0.075, false);  // the previous scene, 48 x 32
+        auto scene = std::make_shared<const render::SceneTextures>(depth, computeNormals(depth, 0.075, false), color);
+        r.beginScene(scene);
+        QVERIFY(r.sceneUploading());
+        int calls = 0;
+        while (!r.continueScene(0.0)) {
+            ++calls;
+            QVERIFY(r.sceneUploadFraction() < 1.0);
+            QCOMPARE(r.sceneAspect(), 32.0 / 48.0);  // still the previous scene's
+        }
+        QVERIFY2(calls >= 6, qPrintable(QString("%1 steps").arg(calls)));  // rows in bands, mips, pyramid
+        QVERIFY(!r.sceneUploading());
+        r.beginConeMap(std::make_shared<const Image>(cone), ConeKind::Conservative);
+        QVERIFY(!r.hasConeMap(ConeKind::Conservative));
+        int coneCalls = 0;
+        while (!r.continueConeMap(ConeKind::Conservative, 0.0)) ++coneCalls;
+        QVERIFY(coneCalls >= 3);  // the storage, then 16 rows a call
+        QVERIFY(r.hasConeMap(ConeKind::Conservative));
+        const Frame staged = gl->render(s, 64, 64);
+        QCOMPARE(staged.radiance.pixels.size(), once.radiance.pixels.size());
+        int covered = 0;
+        for (std::size_t i = 0; i < once.radiance.pixels.size(); ++i) {
+            QCOMPARE(staged.radiance.pixels[i], once.radiance.pixels[i]);
+            covered += i % 4 == 3 && once.radiance.pixels[i] > 0.5f;
+        }
+        QVERIFY(covered > 1000);
+
+        // A new scene drops an unfinished cone upload of the old one.
+        r.beginConeMap(std::make_shared<const Image>(cone), ConeKind::Relaxed);
+        QVERIFY(!r.continueConeMap(ConeKind::Relaxed, 0.0));
+        gl->setDepth(flatField(32, 0.3), 0.075, false);
+        QVERIFY(r.continueConeMap(ConeKind::Relaxed, 0.0));
+        QVERIFY(!r.hasConeMap(ConeKind::Relaxed));
     }
 
     // readDisplay reads the rectangle drawn last, at its size, whatever the HDR resolution.

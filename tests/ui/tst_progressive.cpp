@@ -266,6 +266,26 @@ private slots:
         QVERIFY(view->overlayText().contains("complete"));
     }
 
+    // A 2048² map goes into the view without blocking the GUI thread while it is read, uploaded
+    // with its mip levels and maxmip pyramid, and drawn (the view puts a scene in over as many
+    // paints as it needs; 4096² maps are measured by hand, docs/BENCHMARKS.md).
+    void bigMapLoadsWithoutBlocking() {
+        writeImage(tmp.filePath("big.png").toStdString(), test::wavyDepth(2048, 2048, 0.013, 0.011), {PixelFormat::UInt16, {}});
+        Project p = doc->project();
+        p.model.depthPath = tmp.filePath("big.png").toStdString();
+        p.model.colorPath.clear();
+        p.render.lighting = LightingMode::PointLight;
+        p.render.method = Method::Relief;
+        watchdog.start();
+        doc->reset(p, QString());
+        waitJobs();
+        waitComplete();
+        const qint64 gap = watchdog.stop();
+        qInfo("2048² map read, uploaded and drawn: worst GUI-thread gap %lld ms", gap);
+        QVERIFY2(gap < maxGapMs, qPrintable(QString("the GUI thread was blocked for %1 ms").arg(gap)));
+        QVERIFY(!view->grabRefined().isNull());  // the map's picture, complete
+    }
+
     // Cancel, then zoom (issue 10): the cancelled cone map is not started again by wheel notches
     // on the view, and the overlay says that interval mapping is shown instead.
     void cancelledConeMapStaysCancelledThroughZooms() {
