@@ -420,7 +420,12 @@ std::string Renderer::glVersion() const {
 void Renderer::setScene(const SceneTextures& scene) {
     beginScene(std::shared_ptr<const SceneTextures>(std::shared_ptr<const SceneTextures>(), &scene));  // not owned
     d->upload->held = false;
-    continueScene(std::numeric_limits<double>::infinity());
+    try {
+        continueScene(std::numeric_limits<double>::infinity());
+    } catch (...) {
+        d->upload.reset();  // it points at the caller's scene
+        throw;
+    }
 }
 
 namespace {
@@ -614,7 +619,12 @@ std::size_t Renderer::lightCount() const { return d->lights.lights.size(); }
 
 void Renderer::setConeMap(const Image& cone, ConeKind kind) {
     beginConeMap(std::shared_ptr<const Image>(std::shared_ptr<const Image>(), &cone), kind);  // not owned: finished here
-    continueConeMap(kind, std::numeric_limits<double>::infinity());
+    try {
+        continueConeMap(kind, std::numeric_limits<double>::infinity());
+    } catch (...) {
+        d->coneUpload[kind == ConeKind::Relaxed ? 0 : 1].reset();
+        throw;
+    }
 }
 
 void Renderer::beginConeMap(std::shared_ptr<const Image> cone, ConeKind kind) {

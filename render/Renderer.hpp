@@ -98,9 +98,10 @@ public:
     void setConeMap(const Image& cone, ConeKind kind = ConeKind::Relaxed);
     bool hasConeMap(ConeKind kind) const;
     // The same in steps (as beginScene): beginConeMap() keeps `cone` (null or empty: the kind's
-    // map is removed at once); each continueConeMap() uploads bands of rows for about
-    // `budgetMs` and returns true once the map is in (or when none is under way). Meanwhile
-    // the kind's previous map, if any, stays. setScene() drops an unfinished one.
+    // map is removed at once) and pairs it with the scene that is in (not one still being
+    // uploaded); each continueConeMap() uploads bands of rows for about `budgetMs` and returns
+    // true once the map is in (or when none is under way). Meanwhile the kind's previous map, if
+    // any, stays. A new scene drops an unfinished one.
     void beginConeMap(std::shared_ptr<const Image> cone, ConeKind kind);
     bool continueConeMap(ConeKind kind, double budgetMs);
     // The horizon map of the scene's depth (HorizonMap.hpp; e.g. when its background job lands);

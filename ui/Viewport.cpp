@@ -304,6 +304,8 @@ void Viewport::paintGL() {
                 uploadingScene_.reset();
                 hasScene_ = true;
                 conesPending_[0] = conesPending_[1] = true;
+                uploadingCone_[0].reset();  // a new scene dropped any unfinished cone upload
+                uploadingCone_[1].reset();
                 horizonPending_ = true;
             } else {
                 sceneComing = true;
