@@ -475,6 +475,13 @@ bool Renderer::continueScene(double budgetMs) {
     // 6 colour rows, 7 their mips, 8 done. At least one piece per call, then until the deadline.
     bool first = true;
     while (u.step < 8 && (first || Impl::Clock::now() < deadline)) {
+        // The pieces that cannot be cut (a texture's storage, a mip chain, the pyramid's storage)
+        // start a call, never join one: a call lasts the budget or one such piece, not both.
+        const Image& stepImage = u.step <= 1 ? sc.depth : u.step <= 3 ? sc.depth : u.step <= 5 ? sc.normals : sc.color;
+        const GlTexture& stepTex = u.step <= 1 ? u.depth : u.step <= 5 ? u.normal : u.color;
+        const bool whole = u.step == 1 || u.step == 2 || u.step == 5 || u.step == 7 ||
+                           ((u.step == 0 || u.step == 4 || u.step == 6) && !stepTex && !stepImage.empty());
+        if (whole && !first && std::isfinite(budgetMs)) break;
         first = false;
         switch (u.step) {
         case 0:

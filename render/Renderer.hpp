@@ -34,8 +34,9 @@ struct SceneTextures {
     Image color;
     Image cone;  // optional cone ratios (1 channel), for the cone methods
     ConeKind coneKind = ConeKind::Relaxed;
-    // Optional: the depth's minimum-depth pyramid (method maxmip), built beforehand (the studio
-    // builds it in the scene's background job); without it the renderer builds it.
+    // Optional: the minimum-depth pyramid (method maxmip) of exactly this `depth`, built
+    // beforehand (the studio builds it in the scene's background job); without it the renderer
+    // builds it. Only its size is checked.
     std::shared_ptr<const MaxMipPyramid> maxmip;
     SceneTextures() = default;
     SceneTextures(Image d, Image n, Image c = {}, Image cones = {}, ConeKind kind = ConeKind::Relaxed)

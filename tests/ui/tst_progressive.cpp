@@ -266,20 +266,27 @@ private slots:
         QVERIFY(view->overlayText().contains("complete"));
     }
 
-    // A 2048² map goes into the view without blocking the GUI thread while it is read, uploaded
-    // with its mip levels and maxmip pyramid, and drawn (the view puts a scene in over as many
+    // A 2048² map and colour go into the view without blocking the GUI thread while they are
+    // read, uploaded with their mip levels and the maxmip pyramid, and drawn (the view puts a scene in over as many
     // paints as it needs; 4096² maps are measured by hand, docs/BENCHMARKS.md).
     void bigMapLoadsWithoutBlocking() {
         writeImage(tmp.filePath("big.png").toStdString(), test::wavyDepth(2048, 2048, 0.013, 0.011), {PixelFormat::UInt16, {}});
+        // With a colour map, as the warm-up scene: a scene without one is another state for
+        // llvmpipe, whose first frame compiles a shader variant (about 0.25 s here).
+        Image color(2048, 2048, 3);
+        for (int y = 0; y < 2048; ++y)
+            for (int x = 0; x < 2048; ++x)
+                for (int c = 0; c < 3; ++c) color.at(x, y, c) = float(((x >> 6) + (y >> 6) + c) % 3) * 0.4f + 0.1f;
+        writeImage(tmp.filePath("big_color.png").toStdString(), color, {PixelFormat::UInt8, {}});
         Project p = doc->project();
         p.model.depthPath = tmp.filePath("big.png").toStdString();
-        p.model.colorPath.clear();
+        p.model.colorPath = tmp.filePath("big_color.png").toStdString();
         p.render.lighting = LightingMode::PointLight;
         p.render.method = Method::Relief;
         watchdog.start();
         doc->reset(p, QString());
         waitJobs();
-        waitComplete();
+        waitComplete();  // refined() waits for the upload too: it is timed
         const qint64 gap = watchdog.stop();
         qInfo("2048² map read, uploaded and drawn: worst GUI-thread gap %lld ms", gap);
         QVERIFY2(gap < maxGapMs, qPrintable(QString("the GUI thread was blocked for %1 ms").arg(gap)));
