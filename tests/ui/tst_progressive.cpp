@@ -161,6 +161,12 @@ private slots:
         QVERIFY(!first.isNull());
         QVERIFY(view->refined());
         QCOMPARE(view->lightsTotal(), 16);
+        // A picture that does not fit one paint, so that its preview and chunks compile their
+        // llvmpipe variants here, before any watchdog (a scene now goes in over several paints,
+        // so the first picture above no longer draws a preview).
+        doc->setParameter(Param::LightCount, 256);
+        waitJobs();
+        waitComplete();
     }
     void cleanupTestCase() {
         view.reset();
