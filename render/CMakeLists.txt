@@ -1,5 +1,5 @@
 # The OpenGL 4.5 core renderer (no widgets), and an OSMesa context for headless use.
-add_library(relievo_render STATIC GpuTimer.cpp MeshBuffers.cpp Renderer.cpp RendererProgressive.cpp ShaderInterface.cpp ShaderLibrary.cpp)
+add_library(relievo_render STATIC GpuTimer.cpp MeshBuffers.cpp Renderer.cpp RendererProgressive.cpp RendererUploads.cpp ShaderInterface.cpp ShaderLibrary.cpp)
 relievo_embed_shaders(relievo_render
   ${PROJECT_SOURCE_DIR}/shaders/common.glsl
   ${PROJECT_SOURCE_DIR}/shaders/mesh.vert
