@@ -306,18 +306,18 @@ float searchRay(vec2 entry, vec2 stepUV) {
 // walked up from the stop toward the light. A conservative cone holds no surface point, so a ray
 // point inside the cone of the texel under it is above the surface, and so is the ray up to where
 // it leaves that cone: s = (c (d_k − t) − δ) / (ρ − c) further up, or all the way when ρ ≤ c (the
-// cone widens faster than the ray moves away from its axis). Near the surface, exact cell tests
-// (the view ray's cellHit, run upward). Outside a non-tiling map the surface is the clamped edge:
-// the ray point is projected onto the map's texel-centre rectangle, where the depth is the same,
-// and an axis along which the ray has left the map for good no longer moves the projection.
-// Exact within 4 u_coneSteps cone steps (rays up from the surface start slowly: with u_coneSteps
-// 3% of the demo wall's reached the safety net, with 4x 0.45%) and CONE_EXACT_CELLS cells; then
-// `linearStepsFor` samples of the rest of the way up, the safety net.
-// One loop, a cone step or a cell test per pass: fragments are shaded in groups that run a loop
-// until all of them leave it, and shadow rays of neighbouring fragments stall at different
-// places, so nested loops (runs of cone steps between cell tests, as coneSteps has) left the group
-// waiting in the inner loop for each member's next cell test (on llvmpipe, 128 lights: 7-11% slower on
-// the demo wall and the rock map, 3% faster on the cracks).
+// cone widens faster than the ray moves away from its axis). Outside a non-tiling map the surface
+// is the clamped edge: the ray point is projected onto the map's texel-centre rectangle, where the
+// depth is the same, and an axis along which the ray has left the map for good no longer moves the
+// projection.
+// Every pass makes both tests at the ray point: the cone lookup and the exact test of the cell
+// under it (the view ray's cellHit, run upward, answering only whether a root lies in the cell).
+// The ray is clear up to the cell's edge and up to where it leaves the cone, so it moves by the
+// longer of the two. (A CPU driver runs both sides of a branch under masks, so a pass that chose
+// one test paid for both: 10-13% of the frame at 128 lights on llvmpipe.)
+// Exact within 4 u_coneSteps + CONE_EXACT_CELLS passes; in the `linearStepsFor` passes after them
+// (the safety net: 0.2% of the demo wall's light rays at 128 lights) a pass moves at least an equal
+// share of the rest of the way up, so the last one reaches the top: samples with exact cell tests.
 bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
     if (stop <= 0.0) return false;  // nothing of the ray lies before the stop
     vec2 fsize = vec2(textureSize(u_cone, 0));
@@ -327,44 +327,28 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
     // Per ray: the upward direction in texels per unit t, its inverse, the cell-choice sides.
     vec2 dP = -stepUV * fsize;
     vec2 invdP = vec2(dP.x != 0.0 ? 1.0 / dP.x : 1e30, dP.y != 0.0 ? 1.0 / dP.y : 1e30);
-    bvec2 forward = greaterThan(dP, vec2(0.0));
+    bvec2 forward = greaterThanEqual(dP, vec2(0.0));  // not moving along an axis: either cell will do
     float rho0 = length(vec2(stepUV.x, stepUV.y * u_aspect));
-    float minTravel = 0.125 / max(rho0 * fsize.x, 128.0);
     float t = stop;
-    int cones = 4 * u_coneSteps, cells = CONE_EXACT_CELLS;
-    while (true) {
+    int net = linearStepsFor(stepUV);
+    for (int pass = 4 * u_coneSteps + CONE_EXACT_CELLS + net; pass > 0; --pass) {
         vec2 uv = entry + t * stepUV;
-        vec2 P;
-        float rho = rho0;
-        if (u_tiling) {
-            P = floor(uv * fsize);
-            P -= fsize * floor(P * invSize);
-            P += fract(uv * fsize);
-        } else {
-            P = clamp(uv, lo, hi) * fsize;
-            vec2 dir = -stepUV;
-            bvec2 away = bvec2(uv.x > hi.x ? dir.x > 0.0 : (uv.x < lo.x && dir.x < 0.0),
-                               uv.y > hi.y ? dir.y > 0.0 : (uv.y < lo.y && dir.y < 0.0));
-            if (any(away)) {
-                dir = mix(dir, vec2(0.0), away);
-                rho = length(vec2(dir.x, dir.y * u_aspect));
-            }
-        }
+        // Tiling and clamped both computed, one chosen (branch-free: see above).
+        vec2 Pt = floor(uv * fsize);
+        Pt -= fsize * floor(Pt * invSize);
+        Pt += fract(uv * fsize);
+        vec2 dir = -stepUV;
+        bvec2 away = bvec2(uv.x > hi.x ? dir.x > 0.0 : (uv.x < lo.x && dir.x < 0.0),
+                           uv.y > hi.y ? dir.y > 0.0 : (uv.y < lo.y && dir.y < 0.0));
+        dir = mix(dir, vec2(0.0), away);
+        vec2 P = u_tiling ? Pt : clamp(uv, lo, hi) * fsize;
+        float rho = u_tiling || !any(away) ? rho0 : length(vec2(dir.x, dir.y * u_aspect));
         vec2 kc = min(floor(P), fsize - 1.0);
         float delta = length(P - kc - 0.5) * invW;
         vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
         ++g_fetches;
         float room = dc.y * (dc.x - t) - delta;
         if (room > 0.0 && rho <= dc.y) return false;  // the rest of the way up lies in this cone
-        float s = room / (rho - dc.y);
-        if (room > 0.0 && s >= minTravel && cones > 0) {
-            --cones;
-            t -= s;
-            if (t <= 0.0) return false;
-            continue;
-        }
-        if (cells == 0) break;
-        --cells;
         // The exact cell test (cellHit) for the ray going up: z = t - s, dz = -1.
         vec2 Pc = uv * fsize - 0.5;
         vec2 cell = mix(ceil(Pc) - 1.0, floor(Pc), forward);
@@ -379,15 +363,15 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
         if (c0 <= 0.0) return true;
         float c1 = B * dP.x + C * dP.y + D * (a.x * dP.y + dP.x * a.y) + 1.0;
         float c2 = D * dP.x * dP.y;
-        float root = firstRoot(c0, c1, c2);
-        if (root >= 0.0 && root <= dtExit) return true;
-        t -= dtExit;
+        // A root in [0, dtExit] (f(0) = c0 > 0): f(dtExit) <= 0, or the minimum of a convex f lies
+        // inside and reaches zero. No root itself is needed.
+        if (c0 + dtExit * (c1 + c2 * dtExit) <= 0.0 || (c2 > 0.0 && c1 < 0.0 && -c1 < 2.0 * c2 * dtExit && c1 * c1 >= 4.0 * c2 * c0))
+            return true;
+        // Free up to the cell's edge, and up to where the ray leaves the cone: the longer of the two.
+        float advance = max(dtExit, room > 0.0 ? room / (rho - dc.y) : 0.0);
+        t -= pass > net ? advance : max(advance, t / float(pass));
         if (t <= 0.0) return false;
     }
-    int steps = linearStepsFor(stepUV);
-    float dt = t / float(steps);
-    for (int i = 1; i <= steps; ++i)
-        if (gapAt(entry, stepUV, t - float(i) * dt) <= 0.0) return true;
     return false;
 }
 #endif
