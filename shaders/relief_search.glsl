@@ -376,6 +376,63 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
 }
 #endif
 
+#if CONE_RELAXED
+// Relaxed cones answer a shadow ray going down from where it enters the volume to the stop
+// (ALGORITHMS.md §4.8), in the upward walk's shape: every pass makes the cone lookup and the exact
+// test of the cell under the ray point, and moves by the longer of the cell's remaining length and
+// the cone step s = (c (d_k − t) − δ) / (ρ + c) (coneSteps' step), never past the stop. A relaxed
+// cone lets the ray enter the solid at most once within a step, so a point found above the surface
+// proves the step before it clear; a point found inside (the cell test's c0 <= 0) proves a hit
+// before it. The cell test asks only whether a root lies in the cell before the stop. Exact within
+// 4 u_coneSteps + CONE_EXACT_CELLS passes; then the `linearStepsFor` passes of the safety net
+// (each at least an equal share of the rest of the way to the stop) and a last check at the stop.
+bool occludedDownward(vec2 entry, vec2 stepUV, float stop) {
+    if (stop <= 0.0) return false;  // nothing of the ray lies before the stop
+    vec2 fsize = vec2(textureSize(u_cone, 0));
+    vec2 invSize = 1.0 / fsize;
+    float invW = invSize.x;
+    // Per ray: the direction in texels per unit t, its inverse, the cell-choice sides, the slope.
+    vec2 dP = stepUV * fsize;
+    vec2 invdP = vec2(dP.x != 0.0 ? 1.0 / dP.x : 1e30, dP.y != 0.0 ? 1.0 / dP.y : 1e30);
+    bvec2 forward = greaterThanEqual(dP, vec2(0.0));  // not moving along an axis: either cell will do
+    float rho = length(vec2(stepUV.x, stepUV.y * u_aspect));
+    float t = 0.0;
+    int net = linearStepsFor(stepUV);
+    for (int pass = 4 * u_coneSteps + CONE_EXACT_CELLS + net; pass >= 0; --pass) {
+        vec2 P = (entry + t * stepUV) * fsize;
+        // The texel under the point (coneSteps' choice: δ from the texel's unwrapped or clamped
+        // centre), chosen without a branch (a CPU driver runs both sides of one).
+        vec2 kc = u_tiling ? floor(P) : clamp(floor(P), vec2(0.0), fsize - 1.0);
+        float delta = length(P - kc - 0.5) * invW;
+        kc -= u_tiling ? fsize * floor(kc * invSize) : vec2(0.0);
+        vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
+        ++g_fetches;
+        // The exact cell test (cellHit) for the ray going down: z = t + s, dz = 1.
+        vec2 Pc = P - 0.5;
+        vec2 cell = mix(ceil(Pc) - 1.0, floor(Pc), forward);
+        vec2 ends = mix(cell, cell + 1.0, forward);
+        vec2 e = (ends - Pc) * invdP;
+        float dtExit = max(0.0, min(e.x, e.y));
+        vec4 g = textureGather(u_depth, (cell + 1.0) * invSize, 0);
+        ++g_fetches;
+        float A = g.w, B = g.z - g.w, C = g.x - g.w, D = g.w - g.z - g.x + g.y;
+        vec2 a = Pc - cell;
+        float c0 = A + B * a.x + C * a.y + D * a.x * a.y - t;
+        if (c0 <= 0.0) return true;  // inside: the surface was met before this point (at most the stop)
+        if (t >= stop) return false;  // above the surface at the stop
+        float c1 = B * dP.x + C * dP.y + D * (a.x * dP.y + dP.x * a.y) - 1.0;
+        float c2 = D * dP.x * dP.y;
+        // A root in [0, sMax], f(0) = c0 > 0: f(sMax) <= 0, or the minimum of a convex f inside reaches zero.
+        float sMax = min(dtExit, stop - t);
+        if (c0 + sMax * (c1 + c2 * sMax) <= 0.0 || (c2 > 0.0 && c1 < 0.0 && -c1 < 2.0 * c2 * sMax && c1 * c1 >= 4.0 * c2 * c0))
+            return true;
+        float advance = max(dtExit, rho + dc.y > 0.0 ? (dc.y * (dc.x - t) - delta) / (rho + dc.y) : 0.0);
+        t = min(t + (pass > net ? advance : max(advance, (stop - t) / float(max(pass, 1)))), stop);
+    }
+    return false;
+}
+#endif
+
 // A shadow ray's question (ALGORITHMS.md §3.8): does the method's search along this ray meet the
 // surface before `stop`? The answer of `searchRay(entry, stepUV) < stop`, without the work that
 // cannot change it: the searches end at the stop, and a bracket [tAbove, tInside] that lies wholly
@@ -383,6 +440,8 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
 bool occludedBefore(vec2 entry, vec2 stepUV, float stop) {
 #if METHOD == METHOD_CONE_CONSERVATIVE
     return occludedUpward(entry, stepUV, stop);
+#elif CONE_RELAXED
+    return occludedDownward(entry, stepUV, stop);
 #else
     vec2 dx = dFdx(entry), dy = dFdy(entry);  // as in searchRay
     if (!g_footprintSet) setFootprintFrom(dx, dy);

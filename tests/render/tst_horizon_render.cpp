@@ -7,6 +7,7 @@
 #include "core/lighting/LightSet.hpp"
 #include "core/relief/DemoScene.hpp"
 #include "core/relief/HorizonMap.hpp"
+#include "core/relief/Method.hpp"
 #include "core/relief/RoughMaps.hpp"
 
 #include <QtTest>
@@ -142,12 +143,25 @@ private slots:
         gl->renderer().setHorizonMap(computeHorizonMap(depth, {}));
     }
 
-    // Conservative cones walk each light ray up from the shaded point (ALGORITHMS.md §4.7), exact
-    // up to their step budget: against exact marched shadows (maxmip), under the 64-light sky with
-    // a sun, on the three maps with and without tiling. The two methods' view rays both land within
-    // a texel of the exact hit, so the pictures still differ a little where the hits do; the
-    // shadows agree within 0.1% of the lit radiance (the horizon map: 2%).
-    void conservativeConesShadowLikeTheExactMarch() {
+    // The cone methods answer light rays with their own exact walks (ALGORITHMS.md §4.7, §4.8):
+    // conservative cones up from the shaded point, relaxed cones down to it, both exact up to
+    // their step budget. Against exact marched shadows (maxmip), under the 64-light sky with a sun,
+    // on the three maps with and without tiling. The methods' view rays land within a texel of the
+    // exact hit, not on it, so the pictures still differ a little where the hits do; the shadows
+    // agree within 0.1% of the lit radiance (the horizon map: 2%). cone-secant walks its light
+    // rays as cone does; its secant-refined view hits lie farther from the exact ones (0.04-0.5%
+    // of the lit radiance here), so it is not in this comparison.
+    void coneWalksShadowLikeTheExactMarch_data() {
+        QTest::addColumn<int>("method");
+        QTest::addColumn<double>("tolerance");
+        QTest::newRow("cone-conservative") << int(Method::ConeConservative) << 0.001;
+        QTest::newRow("cone") << int(Method::Cone) << 0.001;
+    }
+    void coneWalksShadowLikeTheExactMarch() {
+        QFETCH(int, method);
+        QFETCH(double, tolerance);
+        const Method m = Method(method);
+        const ConeKind kind = m == Method::ConeConservative ? ConeKind::Conservative : ConeKind::Relaxed;
         const LightSet sky = skyWithSun();
         gl->renderer().setLightSet(sky);
         const std::pair<const char*, Image> maps[] = {{"demo wall", depth},
@@ -156,10 +170,10 @@ private slots:
         for (const auto& [name, map] : maps)
             for (bool tiling : {false, true}) {
                 ConeMapOptions o;
-                o.kind = ConeKind::Conservative;
+                o.kind = kind;
                 o.tiling = tiling;
-                gl->setDepth(map, depthScale, tiling, {}, computeConeMap(map, o), ConeKind::Conservative);
-                render::RenderSettings s = settings(ShadowMethod::March, Method::ConeConservative);
+                gl->setDepth(map, depthScale, tiling, {}, computeConeMap(map, o), kind);
+                render::RenderSettings s = settings(ShadowMethod::March, m);
                 s.tiling = tiling;
                 const Frame cones = gl->render(s, 160, 160);
                 s.method = Method::MaxMip;
@@ -167,10 +181,10 @@ private slots:
                 s.shadows = false;
                 const Frame lit = gl->render(s, 160, 160);
                 const Difference d = compare(cones.radiance, exact.radiance, lit.radiance);
-                qInfo("%s%s, 64-light sky: exact shadows remove %.1f%%; conservative cones |Δ| %.3f%%", name,
-                      tiling ? " (tiling)" : "", 100 * d.shadowed, 100 * d.meanAbs / d.meanLit);
+                qInfo("%s%s, 64-light sky: exact shadows remove %.1f%%; %s |Δ| %.3f%%", name, tiling ? " (tiling)" : "",
+                      100 * d.shadowed, std::string(methodName(m)).c_str(), 100 * d.meanAbs / d.meanLit);
                 QVERIFY(d.shadowed > 0.01);
-                QVERIFY2(d.meanAbs <= 0.001 * d.meanLit,
+                QVERIFY2(d.meanAbs <= tolerance * d.meanLit,
                          qPrintable(QString("%1: %2%").arg(name).arg(100 * d.meanAbs / d.meanLit)));
             }
         gl->setDepth(depth, depthScale, false);
