@@ -329,6 +329,7 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
     vec2 invdP = vec2(dP.x != 0.0 ? 1.0 / dP.x : 1e30, dP.y != 0.0 ? 1.0 / dP.y : 1e30);
     bvec2 forward = greaterThanEqual(dP, vec2(0.0));  // not moving along an axis: either cell will do
     float rho0 = length(vec2(stepUV.x, stepUV.y * u_aspect));
+    vec2 up = -stepUV, edge = mix(lo, hi, greaterThan(up, vec2(0.0)));  // the edges it moves toward
     float t = stop;
     int net = linearStepsFor(stepUV);
     for (int pass = 4 * u_coneSteps + CONE_EXACT_CELLS + net; pass > 0; --pass) {
@@ -337,10 +338,9 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
         vec2 Pt = floor(uv * fsize);
         Pt -= fsize * floor(Pt * invSize);
         Pt += fract(uv * fsize);
-        vec2 dir = -stepUV;
-        bvec2 away = bvec2(uv.x > hi.x ? dir.x > 0.0 : (uv.x < lo.x && dir.x < 0.0),
-                           uv.y > hi.y ? dir.y > 0.0 : (uv.y < lo.y && dir.y < 0.0));
-        dir = mix(dir, vec2(0.0), away);
+        // Past the edge the ray is moving away from (it cannot come back: the ray is straight).
+        bvec2 away = greaterThan((uv - edge) * up, vec2(0.0));
+        vec2 dir = mix(up, vec2(0.0), away);
         vec2 P = u_tiling ? Pt : clamp(uv, lo, hi) * fsize;
         float rho = u_tiling || !any(away) ? rho0 : length(vec2(dir.x, dir.y * u_aspect));
         vec2 kc = min(floor(P), fsize - 1.0);
