@@ -1,6 +1,8 @@
 // Searches along a ray through the relief volume: p(t) = entry + t * step at depth t in [0,1].
 // Each function mirrors core/ReliefSearch.cpp step for step, for a given linear step count (the
-// CPU twin takes the count; linearStepsFor is adaptiveLinearSteps of core/project/RenderSettings).
+// CPU twin takes the count; linearStepsFor is adaptiveLinearSteps of core/project/RenderSettings),
+// except the cone methods' light-ray walks (cellMet, occludedUpward, occludedDownward): they have
+// no CPU twin and are checked against exactly marched shadows (tests/render/tst_horizon_render).
 // Step counts and u_aspect come from the frame block (common.glsl).
 layout(binding = DEPTH_UNIT) uniform sampler2D u_depth;  // mean-filtered mip chain, read at g_depthLod
 layout(binding = CONE_UNIT) uniform sampler2D u_cone;  // cone ratios (plane widths per unit depth), nearest filter
@@ -204,17 +206,13 @@ void coneSteps(vec2 entry, vec2 stepUV, int fallback, out float tAbove, out floa
         vec2 uv;
         float z;
         while (true) {
-            if (t >= g_searchStop) {
-                tAbove = tInside = t;
-                return;
-            }
             uv = rayUV(entry, stepUV, t);
             z = t - (t * t) * g_rayBend;
             // In texels (square in plane widths: a texel is 1/W both ways).
             vec2 P = uv * fsize;
             vec2 kc = u_tiling ? floor(P) : clamp(floor(P), vec2(0.0), fsize - 1.0);
             float delta = length(P - kc - 0.5) * invW;
-            if (u_tiling) kc -= fsize * floor(kc * invSize);
+            if (u_tiling) kc -= fsize * floor((kc + 0.5) * invSize);  // +0.5: never rounds to the size
             vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
             ++g_fetches;
             float s = rho + dc.y > 0.0 ? (dc.y * (dc.x - z) - delta) / (rho + dc.y) : -1.0;
@@ -250,10 +248,6 @@ void coneSteps(vec2 entry, vec2 stepUV, int fallback, out float tAbove, out floa
     tInside = 1.0;
     for (int i = 1; i <= fallback; ++i) {
         float s = t + float(i) * dt;
-        if (s - dt >= g_searchStop) {
-            tAbove = tInside = s - dt;
-            return;
-        }
         if (gapAt(entry, stepUV, s) <= 0.0) {
             tInside = s;
             tAbove = s - dt;
@@ -301,6 +295,33 @@ float searchRay(vec2 entry, vec2 stepUV) {
 #endif
 }
 
+#if CONE_METHOD
+// The light-ray walks' exact cell test (§4.7, §4.8): does the ray through the point Pc (texel
+// coordinates from texel centres) at depth z, moving dP texels and dz depth per unit t, meet the
+// surface of the cell under it (four texel centres, one gather) within `cap`? dtExit: where it
+// leaves the cell (at most cap). cellHit's patch, but only a root's existence is asked: with
+// f(0) = c0 > 0, f has a root in [0, M] when f(M) <= 0, or when f is convex with its minimum
+// inside (0, M) and the minimum reaches zero; no square root, no division. forward: the sides
+// the ray moves toward (dP >= 0); invdP: 1/dP, 1e30 where dP is 0.
+bool cellMet(vec2 Pc, vec2 dP, vec2 invdP, bvec2 forward, vec2 invSize, float z, float dz, float cap, out float dtExit) {
+    vec2 cell = mix(ceil(Pc) - 1.0, floor(Pc), forward);
+    vec2 ends = mix(cell, cell + 1.0, forward);
+    vec2 e = (ends - Pc) * invdP;
+    dtExit = max(0.0, min(min(e.x, e.y), cap));
+    // x: (i, j+1), y: (i+1, j+1), z: (i+1, j), w: (i, j): the cell's corners.
+    vec4 g = textureGather(u_depth, (cell + 1.0) * invSize, 0);
+    ++g_fetches;
+    float A = g.w, B = g.z - g.w, C = g.x - g.w, D = g.w - g.z - g.x + g.y;
+    vec2 a = Pc - cell;
+    float c0 = A + B * a.x + C * a.y + D * a.x * a.y - z;
+    if (c0 <= 0.0) return true;  // inside already
+    float c1 = B * dP.x + C * dP.y + D * (a.x * dP.y + dP.x * a.y) - dz;
+    float c2 = D * dP.x * dP.y;
+    float M = dtExit;
+    return c0 + M * (c1 + c2 * M) <= 0.0 || (c2 > 0.0 && c1 < 0.0 && -c1 < 2.0 * c2 * M && c1 * c1 >= 4.0 * c2 * c0);
+}
+#endif
+
 #if METHOD == METHOD_CONE_CONSERVATIVE
 // Conservative cones answer a shadow ray from the shaded end (ALGORITHMS.md §4.7): the light ray
 // walked up from the stop toward the light. A conservative cone holds no surface point, so a ray
@@ -336,7 +357,7 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
         vec2 uv = entry + t * stepUV;
         // Tiling and clamped both computed, one chosen (branch-free: see above).
         vec2 Pt = floor(uv * fsize);
-        Pt -= fsize * floor(Pt * invSize);
+        Pt -= fsize * floor((Pt + 0.5) * invSize);  // a whole texel index, wrapped (+0.5: no rounding to the size)
         Pt += fract(uv * fsize);
         // Past the edge the ray is moving away from (it cannot come back: the ray is straight).
         bvec2 away = greaterThan((uv - edge) * up, vec2(0.0));
@@ -349,24 +370,9 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
         ++g_fetches;
         float room = dc.y * (dc.x - t) - delta;
         if (room > 0.0 && rho <= dc.y) return false;  // the rest of the way up lies in this cone
-        // The exact cell test (cellHit) for the ray going up: z = t - s, dz = -1.
-        vec2 Pc = uv * fsize - 0.5;
-        vec2 cell = mix(ceil(Pc) - 1.0, floor(Pc), forward);
-        vec2 ends = mix(cell, cell + 1.0, forward);
-        vec2 e = (ends - Pc) * invdP;
-        float dtExit = max(0.0, min(min(e.x, e.y), t));
-        vec4 g = textureGather(u_depth, (cell + 1.0) * invSize, 0);
-        ++g_fetches;
-        float A = g.w, B = g.z - g.w, C = g.x - g.w, D = g.w - g.z - g.x + g.y;
-        vec2 a = Pc - cell;
-        float c0 = A + B * a.x + C * a.y + D * a.x * a.y - t;
-        if (c0 <= 0.0) return true;
-        float c1 = B * dP.x + C * dP.y + D * (a.x * dP.y + dP.x * a.y) + 1.0;
-        float c2 = D * dP.x * dP.y;
-        // A root in [0, dtExit] (f(0) = c0 > 0): f(dtExit) <= 0, or the minimum of a convex f lies
-        // inside and reaches zero. No root itself is needed.
-        if (c0 + dtExit * (c1 + c2 * dtExit) <= 0.0 || (c2 > 0.0 && c1 < 0.0 && -c1 < 2.0 * c2 * dtExit && c1 * c1 >= 4.0 * c2 * c0))
-            return true;
+        // The exact test of the cell under the ray, going up (dz = -1), up to the top.
+        float dtExit;
+        if (cellMet(uv * fsize - 0.5, dP, invdP, forward, invSize, t, -1.0, t, dtExit)) return true;
         // Free up to the cell's edge, and up to where the ray leaves the cone: the longer of the two.
         float advance = max(dtExit, room > 0.0 ? room / (rho - dc.y) : 0.0);
         t -= pass > net ? advance : max(advance, t / float(pass));
@@ -383,7 +389,9 @@ bool occludedUpward(vec2 entry, vec2 stepUV, float stop) {
 // the cone step s = (c (d_k − t) − δ) / (ρ + c) (coneSteps' step), never past the stop. A relaxed
 // cone lets the ray enter the solid at most once within a step, so a point found above the surface
 // proves the step before it clear; a point found inside (the cell test's c0 <= 0) proves a hit
-// before it. The cell test asks only whether a root lies in the cell before the stop. Exact within
+// before it. The cell test asks only whether a root lies in the cell before the stop. Off a
+// non-tiling map the cone step starts from the point's projection onto the map (as the upward
+// walk's does), never past where the ray comes back in over an edge. Exact within
 // 4 u_coneSteps + CONE_EXACT_CELLS passes; then the `linearStepsFor` passes of the safety net
 // (each at least an equal share of the rest of the way to the stop) and a last check at the stop.
 bool occludedDownward(vec2 entry, vec2 stepUV, float stop) {
@@ -396,47 +404,51 @@ bool occludedDownward(vec2 entry, vec2 stepUV, float stop) {
     vec2 invdP = vec2(dP.x != 0.0 ? 1.0 / dP.x : 1e30, dP.y != 0.0 ? 1.0 / dP.y : 1e30);
     bvec2 forward = greaterThanEqual(dP, vec2(0.0));  // not moving along an axis: either cell will do
     float rho = length(vec2(stepUV.x, stepUV.y * u_aspect));
+    vec2 lo = 0.5 * invSize, hi = 1.0 - 0.5 * invSize;
+    vec2 invStep = vec2(stepUV.x != 0.0 ? 1.0 / stepUV.x : 1e30, stepUV.y != 0.0 ? 1.0 / stepUV.y : 1e30);
     float t = 0.0;
     int net = linearStepsFor(stepUV);
     for (int pass = 4 * u_coneSteps + CONE_EXACT_CELLS + net; pass >= 0; --pass) {
-        vec2 P = (entry + t * stepUV) * fsize;
-        // The texel under the point (coneSteps' choice: δ from the texel's unwrapped or clamped
-        // centre), chosen without a branch (a CPU driver runs both sides of one).
-        vec2 kc = u_tiling ? floor(P) : clamp(floor(P), vec2(0.0), fsize - 1.0);
-        float delta = length(P - kc - 0.5) * invW;
-        kc -= u_tiling ? fsize * floor(kc * invSize) : vec2(0.0);
+        vec2 uv = entry + t * stepUV;
+        vec2 P = uv * fsize;
+        // The point the cone step starts from, over a texel's square (the relaxed cone holds for
+        // rays from there, §4.3), and its slope. Tiling: the point itself, its texel wrapped.
+        // Clamped: the point's projection onto the texel-centre rectangle, where the depth is the
+        // same; the projection does not move along an axis the ray is outside on, until the ray
+        // comes back in (at tIn further down), so a step from it is a straight ray only up to there.
+        vec2 Pt = floor(P);
+        Pt -= fsize * floor((Pt + 0.5) * invSize);  // a whole texel index, wrapped (+0.5: no rounding to the size)
+        Pt += fract(P);
+        bvec2 below = lessThan(uv, lo), beyond = greaterThan(uv, hi);
+        bvec2 off = bvec2(below.x || beyond.x, below.y || beyond.y);
+        vec2 back = (mix(hi, lo, below) - uv) * invStep;  // when an axis the ray is off on comes back in
+        vec2 tIn2 = mix(vec2(1e30), mix(vec2(1e30), back, greaterThan(back, vec2(0.0))), off);
+        vec2 dir = mix(stepUV, vec2(0.0), off);
+        vec2 Q = u_tiling ? Pt : clamp(uv, lo, hi) * fsize;
+        float rhoQ = u_tiling || !any(off) ? rho : length(vec2(dir.x, dir.y * u_aspect));
+        float tIn = u_tiling ? 1e30 : min(tIn2.x, tIn2.y);
+        vec2 kc = min(floor(Q), fsize - 1.0);
+        float delta = length(Q - kc - 0.5) * invW;
         vec2 dc = texelFetch(u_cone, ivec2(kc), 0).rg;
         ++g_fetches;
-        // The exact cell test (cellHit) for the ray going down: z = t + s, dz = 1.
-        vec2 Pc = P - 0.5;
-        vec2 cell = mix(ceil(Pc) - 1.0, floor(Pc), forward);
-        vec2 ends = mix(cell, cell + 1.0, forward);
-        vec2 e = (ends - Pc) * invdP;
-        float dtExit = max(0.0, min(e.x, e.y));
-        vec4 g = textureGather(u_depth, (cell + 1.0) * invSize, 0);
-        ++g_fetches;
-        float A = g.w, B = g.z - g.w, C = g.x - g.w, D = g.w - g.z - g.x + g.y;
-        vec2 a = Pc - cell;
-        float c0 = A + B * a.x + C * a.y + D * a.x * a.y - t;
-        if (c0 <= 0.0) return true;  // inside: the surface was met before this point (at most the stop)
+        // The exact test of the cell under the point, going down (dz = 1), up to the stop.
+        float dtExit;
+        if (cellMet(P - 0.5, dP, invdP, forward, invSize, t, 1.0, stop - t, dtExit)) return true;
         if (t >= stop) return false;  // above the surface at the stop
-        float c1 = B * dP.x + C * dP.y + D * (a.x * dP.y + dP.x * a.y) - 1.0;
-        float c2 = D * dP.x * dP.y;
-        // A root in [0, sMax], f(0) = c0 > 0: f(sMax) <= 0, or the minimum of a convex f inside reaches zero.
-        float sMax = min(dtExit, stop - t);
-        if (c0 + sMax * (c1 + c2 * sMax) <= 0.0 || (c2 > 0.0 && c1 < 0.0 && -c1 < 2.0 * c2 * sMax && c1 * c1 >= 4.0 * c2 * c0))
-            return true;
-        float advance = max(dtExit, rho + dc.y > 0.0 ? (dc.y * (dc.x - t) - delta) / (rho + dc.y) : 0.0);
+        float cone = rhoQ + dc.y > 0.0 ? min((dc.y * (dc.x - t) - delta) / (rhoQ + dc.y), tIn) : 0.0;
+        float advance = max(dtExit, cone);
         t = min(t + (pass > net ? advance : max(advance, (stop - t) / float(max(pass, 1)))), stop);
     }
     return false;
 }
 #endif
 
-// A shadow ray's question (ALGORITHMS.md §3.8): does the method's search along this ray meet the
-// surface before `stop`? The answer of `searchRay(entry, stepUV) < stop`, without the work that
-// cannot change it: the searches end at the stop, and a bracket [tAbove, tInside] that lies wholly
-// before or after it is not refined (the refined hit lies inside the bracket).
+// A shadow ray's question (ALGORITHMS.md §3.8): is the surface met along this ray before `stop`?
+// The cone methods answer with their light-ray walks (exact up to their budgets; they decide only
+// the answer, never the hit). The others answer as `searchRay(entry, stepUV) < stop` would,
+// without the work that cannot change it: the searches end at the stop, and a bracket
+// [tAbove, tInside] that lies wholly before or after it is not refined (the refined hit lies
+// inside the bracket).
 bool occludedBefore(vec2 entry, vec2 stepUV, float stop) {
 #if METHOD == METHOD_CONE_CONSERVATIVE
     return occludedUpward(entry, stepUV, stop);
@@ -453,17 +465,13 @@ bool occludedBefore(vec2 entry, vec2 stepUV, float stop) {
     int steps = linearStepsFor(stepUV);
     float ta, tb;
     g_searchStop = stop;
-#if CONE_METHOD
-    coneSteps(entry, stepUV, steps, ta, tb);
-#else
     linearSearch(entry, stepUV, steps, ta, tb);
-#endif
     g_searchStop = 2.0;
     if (tb < stop) return true;  // an exact hit, or a bracket before the stop
     if (ta >= stop || ta == tb) return false;
 #if METHOD == METHOD_LINEAR
     return false;  // its hit is tInside, at or past the stop
-#elif METHOD == METHOD_INTERVAL || METHOD == METHOD_CONE_SECANT
+#elif METHOD == METHOD_INTERVAL
     return secantRefine(entry, stepUV, ta, tb) < stop;
 #else
     return binaryRefine(entry, stepUV, ta, tb) < stop;
