@@ -13,6 +13,6 @@ target_sources(relievo_ui PRIVATE Autosave.cpp)
 target_sources(relievo_ui PRIVATE StatusText.cpp)
 target_link_libraries(relievo_ui PRIVATE TBB::tbb PkgConfig::OIIO)
 # The probe editor (issue 12): a separate window over project.probe.build.
-target_sources(relievo_ui PRIVATE ProbeEditor.cpp ProbeImageView.cpp)
+target_sources(relievo_ui PRIVATE ProbeEditor.cpp ProbeEditorLayout.cpp ProbeEditorMask.cpp ProbeImageView.cpp)
 # The reference render (issue 14): the progressive background job, its panel, the compare view.
 target_sources(relievo_ui PRIVATE ReferenceJob.cpp ReferencePanel.cpp CompareView.cpp)

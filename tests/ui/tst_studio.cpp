@@ -42,41 +42,8 @@ double differing(const QImage& a, const QImage& b, int tolerance = 2) {
     return relievo::test::imageDifference(a, b, tolerance).share;
 }
 
-// The share of the model's pixels (those of `a` that are not its background, the corner pixel)
-// where `a` and `b` differ by more than `tolerance`.
-double differingOverModel(const QImage& a, const QImage& b, int tolerance = 2) {
-    const QImage x = a.convertToFormat(QImage::Format_RGB32), y = b.convertToFormat(QImage::Format_RGB32);
-    const QRgb bg = x.pixel(2, 2);
-    qint64 model = 0, differ = 0;
-    for (int j = 0; j < x.height(); ++j)
-        for (int i = 0; i < x.width(); ++i) {
-            const QRgb c = x.pixel(i, j);
-            if (c == bg) continue;
-            ++model;
-            const QRgb d = y.pixel(i, j);
-            if (std::abs(qRed(c) - qRed(d)) > tolerance || std::abs(qGreen(c) - qGreen(d)) > tolerance ||
-                std::abs(qBlue(c) - qBlue(d)) > tolerance)
-                ++differ;
-        }
-    return model ? double(differ) / double(model) : 0.0;
-}
-
-// Mean of each channel over pixels that are not the background.
-std::array<double, 3> meanOverModel(const QImage& img) {
-    const QImage x = img.convertToFormat(QImage::Format_RGB32);
-    const QRgb bg = x.pixel(2, 2);
-    std::array<double, 3> sum{0, 0, 0};
-    qint64 n = 0;
-    for (int j = 0; j < x.height(); ++j)
-        for (int i = 0; i < x.width(); ++i) {
-            const QRgb c = x.pixel(i, j);
-            if (c == bg) continue;
-            sum[0] += qRed(c), sum[1] += qGreen(c), sum[2] += qBlue(c);
-            ++n;
-        }
-    for (double& s : sum) s /= std::max<qint64>(n, 1);
-    return sum;
-}
+using relievo::test::differingOverModel;
+using relievo::test::meanOverModel;
 
 }  // namespace
 
