@@ -47,8 +47,8 @@ public:
     // GL work of the last paint (one slice of a progressive picture), wall-clock milliseconds.
     double lastFrameMilliseconds() const { return lastFrameMs_; }
     double lastRenderScale() const { return lastScale_; }
-    // The picture shown is complete (equal to the one-pass render) and no drag is under way.
-    // The picture shown is complete and of the current scene: no scene or cone map still going in.
+    // The picture shown is complete (equal to the one-pass render) and of the current scene (no
+    // scene or cone map still going in), and no drag is under way.
     bool refined() const { return complete_ && !interacting_ && !pendingScene_ && !conesPending_[0] && !conesPending_[1]; }
     // Progress of the picture shown: lights summed in it of the light set's (0 / 0 when the frame
     // is not a light set), and the estimated share of its work done.
