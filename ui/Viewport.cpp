@@ -437,8 +437,9 @@ void Viewport::paintGL() {
         marchingForHorizon_ = !horizonNote.isEmpty();
         if (marchingForHorizon_) text += QStringLiteral("\n(%1)").arg(horizonNote);
         if (complete && slices_ == 1) {
-            // A frame within one budget: its GL time is the frame time.
-            text += tr("\n%1 ms per frame (%2 fps)").arg(lastFrameMs_, 0, 'f', 1).arg(1000.0 / std::max(lastFrameMs_, 1e-3), 0, 'f', 1);
+            // A picture drawn in one paint: its GL time is the frame time (the picture's, not this
+            // paint's: a repaint of a finished picture does no GL work).
+            text += tr("\n%1 ms per frame (%2 fps)").arg(pictureMs, 0, 'f', 1).arg(1000.0 / std::max(pictureMs, 1e-3), 0, 'f', 1);
         } else if (complete) {
             text += tr("\ncomplete: %1 s of GL work in %2 slices").arg(pictureMs / 1000.0, 0, 'f', 2).arg(slices_);
         } else {

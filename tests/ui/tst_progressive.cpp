@@ -27,6 +27,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTimer>
+#include <QRegularExpression>
 #include <QWheelEvent>
 #include <QtTest>
 
@@ -194,6 +195,22 @@ private slots:
         QVERIFY2(partialFrames > 0 && lowestDone < 1024, "partial progress was shown before the end");
         QVERIFY(!decreased);
         QVERIFY2(view->overlayText().contains("complete"), qPrintable(view->overlayText()));
+    }
+
+    // A picture drawn in one paint reports its frame time, also after a repaint that had no GL
+    // work left to do (a grab, an exposure change): it used to read "0.0 ms per frame".
+    void onePaintPictureKeepsItsFrameTime() {
+        const int before = doc->project().probe.lightCount;
+        doc->setParameter(Param::LightCount, 8);
+        waitJobs();
+        QVERIFY(!view->grabRefined().isNull());  // the whole picture in one paint
+        QVERIFY(!view->grabRefined().isNull());  // a repaint of the finished picture
+        const QRegularExpressionMatch m = QRegularExpression("([0-9.]+) ms per frame").match(view->overlayText());
+        QVERIFY2(m.hasMatch(), qPrintable(view->overlayText()));
+        QVERIFY2(m.captured(1).toDouble() > 0.0, qPrintable(view->overlayText()));
+        doc->setParameter(Param::LightCount, before);  // the next cases need pictures of many paints
+        waitJobs();
+        waitComplete();
     }
 
     // The finished picture is the one-pass render of the same project.
